@@ -1,0 +1,33 @@
+#pragma once
+// Synergy bases (thesis Section 3.1.1 zero-order, 3.1.2 first-order): the principal components of a
+// set of configuration (or velocity) samples.
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace synergos::synergy {
+
+/// Per-coordinate behaviour relevant to statistics: revolute coordinates have their mean
+/// differences wrapped to [-π, π) in the task likeness (Eq 3.14-3.17), prismatic ones do not.
+enum class CoordinateKind { kLinear, kAngular };
+
+/// A synergy basis of n coordinates (Section 3.1.1): barycenter μ, covariance Σ, and its
+/// eigen-decomposition sorted by decreasing variance.
+struct SynergyBasis {
+  Eigen::VectorXd mean;        ///< μ, n
+  Eigen::MatrixXd covariance;  ///< Σ, n x n (sample covariance, divided by N-1)
+  /// U: column i is the i-th synergy (unit eigenvector), sorted by decreasing variance. Sign rule:
+  /// the component of largest magnitude of each column is positive (ties: the lowest index).
+  Eigen::MatrixXd axes;
+  Eigen::VectorXd sigma;       ///< standard deviations σ_i = sqrt(eigenvalue_i), decreasing, >= 0
+  int num_samples = 0;         ///< N
+  std::vector<CoordinateKind> kinds;  ///< n entries
+
+  int dimension() const { return static_cast<int>(mean.size()); }
+};
+
+/// Basis of `samples` (one sample per row, n columns). Requires at least 2 rows and finite values.
+/// @throws InvalidArgument (field "samples") otherwise, and when kinds.size() != n.
+SynergyBasis ComputeBasis(const Eigen::MatrixXd& samples, const std::vector<CoordinateKind>& kinds);
+
+}  // namespace synergos::synergy

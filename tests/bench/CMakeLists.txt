@@ -1,0 +1,6 @@
+# synergos-bench: each area adds its suite source here (bench_<area>.cc registers itself).
+add_executable(synergos-bench
+  bench_main.cc
+)
+target_include_directories(synergos-bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(synergos-bench PRIVATE synergos::common)
