@@ -2,6 +2,3 @@
 add_subdirectory(common)
 add_subdirectory(ik)
 add_subdirectory(robot)
-add_subdirectory(scene)
-add_subdirectory(collision)
-add_subdirectory(synergy)

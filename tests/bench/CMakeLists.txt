@@ -1,6 +1,7 @@
 # synergos-bench: each area adds its suite source here (bench_<area>.cc registers itself).
 add_executable(synergos-bench
   bench_main.cc
+  bench_ik.cc
 )
 target_include_directories(synergos-bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(synergos-bench PRIVATE synergos::common)
+target_link_libraries(synergos-bench PRIVATE synergos::common synergos::ik)

@@ -1,0 +1,79 @@
+#include "core/robot/kinematics.h"
+
+#include "core/common/error.h"
+
+namespace synergos::robot {
+
+Kinematics::Kinematics(RobotModelPtr model)
+    : model_(std::move(model)), link_poses_(model_->links().size(), Eigen::Isometry3d::Identity()) {}
+
+Eigen::Isometry3d Kinematics::JointTransform(const Joint& joint, double value) {
+  switch (joint.kind) {
+    case JointKind::kFixed:
+      return joint.origin;
+    case JointKind::kPrismatic: {
+      Eigen::Isometry3d t = joint.origin;
+      t.translation() += joint.origin.linear() * (joint.axis * value);
+      return t;
+    }
+    case JointKind::kRevolute:
+    case JointKind::kContinuous:
+    default:
+      return joint.origin * Eigen::AngleAxisd(value, joint.axis);
+  }
+}
+
+const std::vector<Eigen::Isometry3d>& Kinematics::ComputeLinkPoses(const Eigen::VectorXd& state) {
+  const auto& joints = model_->joints();
+  link_poses_[0].setIdentity();
+  // joints() is sorted parent-first, so one forward pass fills every link.
+  for (const Joint& j : joints) {
+    const double value = j.variable >= 0 ? state[j.variable] : 0.0;
+    link_poses_[j.child_link] = link_poses_[j.parent_link] * JointTransform(j, value);
+  }
+  return link_poses_;
+}
+
+Eigen::Isometry3d Kinematics::LinkPose(const Eigen::VectorXd& state, int link) const {
+  const auto& links = model_->links();
+  const auto& joints = model_->joints();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  // Walk up to the root composing on the left; depth is small (< 20) for every robot we load.
+  for (int l = link; links[l].parent_joint >= 0;) {
+    const Joint& j = joints[links[l].parent_joint];
+    pose = JointTransform(j, j.variable >= 0 ? state[j.variable] : 0.0) * pose;
+    l = j.parent_link;
+  }
+  return pose;
+}
+
+Eigen::Isometry3d Kinematics::RelativePose(const Eigen::VectorXd& state, int reference_link,
+                                           int link) const {
+  return LinkPose(state, reference_link).inverse() * LinkPose(state, link);
+}
+
+void Kinematics::Jacobian(const Eigen::VectorXd& state, int link, const Eigen::Vector3d& point_in_link,
+                          Eigen::Matrix<double, 6, Eigen::Dynamic>& jacobian) const {
+  const auto& links = model_->links();
+  const auto& joints = model_->joints();
+  if (jacobian.cols() != model_->num_variables()) jacobian.resize(6, model_->num_variables());
+  jacobian.setZero();
+  const Eigen::Vector3d point = LinkPose(state, link) * point_in_link;
+  for (int l = link; links[l].parent_joint >= 0;) {
+    const Joint& j = joints[links[l].parent_joint];
+    if (j.variable >= 0) {
+      // The joint frame is the child link's frame: its pose is the child link's pose.
+      const Eigen::Isometry3d frame = LinkPose(state, j.child_link);
+      const Eigen::Vector3d axis = frame.linear() * j.axis;
+      if (j.kind == JointKind::kPrismatic) {
+        jacobian.col(j.variable).head<3>() = axis;
+      } else {
+        jacobian.col(j.variable).head<3>() = axis.cross(point - frame.translation());
+        jacobian.col(j.variable).tail<3>() = axis;
+      }
+    }
+    l = j.parent_link;
+  }
+}
+
+}  // namespace synergos::robot
