@@ -2,3 +2,5 @@
 add_subdirectory(common)
 add_subdirectory(ik)
 add_subdirectory(robot)
+add_subdirectory(synergy)
+add_subdirectory(demo)

@@ -19,8 +19,8 @@ struct SynergyBasis {
   /// U: column i is the i-th synergy (unit eigenvector), sorted by decreasing variance. Sign rule:
   /// the component of largest magnitude of each column is positive (ties: the lowest index).
   Eigen::MatrixXd axes;
-  Eigen::VectorXd sigma;       ///< standard deviations σ_i = sqrt(eigenvalue_i), decreasing, >= 0
-  int num_samples = 0;         ///< N
+  Eigen::VectorXd sigma;              ///< standard deviations σ_i = sqrt(eigenvalue_i), decreasing, >= 0
+  int num_samples = 0;                ///< N
   std::vector<CoordinateKind> kinds;  ///< n entries
 
   int dimension() const { return static_cast<int>(mean.size()); }
@@ -29,5 +29,10 @@ struct SynergyBasis {
 /// Basis of `samples` (one sample per row, n columns). Requires at least 2 rows and finite values.
 /// @throws InvalidArgument (field "samples") otherwise, and when kinds.size() != n.
 SynergyBasis ComputeBasis(const Eigen::MatrixXd& samples, const std::vector<CoordinateKind>& kinds);
+
+/// First-order basis (Section 3.1.2) of velocity samples (one per row, e.g. from
+/// EstimateVelocities in finite_difference.h). Velocities are never wrapped, so every coordinate is
+/// kLinear. @throws InvalidArgument (field "velocities") as ComputeBasis.
+SynergyBasis ComputeFirstOrderBasis(const Eigen::MatrixXd& velocities);
 
 }  // namespace synergos::synergy

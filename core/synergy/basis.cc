@@ -1,0 +1,74 @@
+#include "core/synergy/basis.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/common/check.h"
+#include "core/common/error.h"
+
+namespace synergos::synergy {
+namespace {
+
+SynergyBasis ComputeBasisImpl(const Eigen::MatrixXd& samples, const std::vector<CoordinateKind>& kinds,
+                              const std::string& field) {
+  const Eigen::Index n = samples.cols();
+  const Eigen::Index count = samples.rows();
+  if (n < 1) throw InvalidArgument(field, "expected at least 1 column (coordinate), got 0");
+  if (count < 2) {
+    throw InvalidArgument(
+        field, "expected at least 2 samples (rows) to estimate a covariance, got " + std::to_string(count));
+  }
+  RequireFinite(samples, field);
+  if (static_cast<Eigen::Index>(kinds.size()) != n) {
+    throw InvalidArgument("kinds", "expected one kind per coordinate (" + std::to_string(n) + "), got " +
+                                       std::to_string(kinds.size()));
+  }
+
+  SynergyBasis basis;
+  basis.mean = samples.colwise().mean().transpose();
+  const Eigen::MatrixXd centered = samples.rowwise() - basis.mean.transpose();
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n, n);
+  cov.selfadjointView<Eigen::Lower>().rankUpdate(centered.transpose(), 1.0 / static_cast<double>(count - 1));
+  basis.covariance = cov.selfadjointView<Eigen::Lower>();
+
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(basis.covariance);
+  if (solver.info() != Eigen::Success) {
+    throw InvalidArgument(
+        field, "expected samples whose covariance has an eigen-decomposition; it did not converge");
+  }
+  // Eigen returns ascending eigenvalues; the basis is sorted by decreasing variance.
+  basis.axes.resize(n, n);
+  basis.sigma.resize(n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const Eigen::Index src = n - 1 - j;
+    // NOTE: rounding can make the smallest eigenvalues of a PSD matrix slightly negative.
+    basis.sigma(j) = std::sqrt(std::max(0.0, solver.eigenvalues()(src)));
+    Eigen::VectorXd u = solver.eigenvectors().col(src);
+    Eigen::Index largest = 0;
+    for (Eigen::Index i = 1; i < n; ++i) {
+      if (std::abs(u(i)) > std::abs(u(largest))) largest = i;  // strict: ties keep the lowest index
+    }
+    if (u(largest) < 0) u = -u;
+    basis.axes.col(j) = u;
+  }
+  basis.num_samples = static_cast<int>(count);
+  basis.kinds = kinds;
+  return basis;
+}
+
+}  // namespace
+
+SynergyBasis ComputeBasis(const Eigen::MatrixXd& samples, const std::vector<CoordinateKind>& kinds) {
+  return ComputeBasisImpl(samples, kinds, "samples");
+}
+
+SynergyBasis ComputeFirstOrderBasis(const Eigen::MatrixXd& velocities) {
+  return ComputeBasisImpl(
+      velocities,
+      std::vector<CoordinateKind>(static_cast<size_t>(velocities.cols()), CoordinateKind::kLinear),
+      "velocities");
+}
+
+}  // namespace synergos::synergy
