@@ -33,18 +33,33 @@ SynergyBasis ComputeBasisImpl(const Eigen::MatrixXd& samples, const std::vector<
   cov.selfadjointView<Eigen::Lower>().rankUpdate(centered.transpose(), 1.0 / static_cast<double>(count - 1));
   basis.covariance = cov.selfadjointView<Eigen::Lower>();
 
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(basis.covariance);
+  return BasisFromCovariance(std::move(basis.mean), std::move(basis.covariance), static_cast<int>(count), kinds,
+                             true, field);
+}
+
+}  // namespace
+
+SynergyBasis BasisFromCovariance(Eigen::VectorXd mean, Eigen::MatrixXd covariance, int num_samples,
+                                 const std::vector<CoordinateKind>& kinds, bool with_axes,
+                                 const std::string& field) {
+  const Eigen::Index n = mean.size();
+  SynergyBasis basis;
+  basis.mean = std::move(mean);
+  basis.covariance = std::move(covariance);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(
+      basis.covariance, with_axes ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
   if (solver.info() != Eigen::Success) {
     throw InvalidArgument(
         field, "expected samples whose covariance has an eigen-decomposition; it did not converge");
   }
   // Eigen returns ascending eigenvalues; the basis is sorted by decreasing variance.
-  basis.axes.resize(n, n);
   basis.sigma.resize(n);
+  if (with_axes) basis.axes.resize(n, n);
   for (Eigen::Index j = 0; j < n; ++j) {
     const Eigen::Index src = n - 1 - j;
     // NOTE: rounding can make the smallest eigenvalues of a PSD matrix slightly negative.
     basis.sigma(j) = std::sqrt(std::max(0.0, solver.eigenvalues()(src)));
+    if (!with_axes) continue;
     Eigen::VectorXd u = solver.eigenvectors().col(src);
     Eigen::Index largest = 0;
     for (Eigen::Index i = 1; i < n; ++i) {
@@ -53,12 +68,21 @@ SynergyBasis ComputeBasisImpl(const Eigen::MatrixXd& samples, const std::vector<
     if (u(largest) < 0) u = -u;
     basis.axes.col(j) = u;
   }
-  basis.num_samples = static_cast<int>(count);
+  basis.num_samples = num_samples;
   basis.kinds = kinds;
   return basis;
 }
 
-}  // namespace
+SynergyBasis BasisFromMoments(const Eigen::VectorXd& shift, int count, const Eigen::VectorXd& sum,
+                              const Eigen::MatrixXd& outer, const std::vector<CoordinateKind>& kinds,
+                              bool with_axes) {
+  const double c = static_cast<double>(count);
+  const Eigen::VectorXd mean_shifted = sum / c;
+  Eigen::MatrixXd cov = outer.selfadjointView<Eigen::Lower>();
+  cov.noalias() -= c * mean_shifted * mean_shifted.transpose();
+  cov /= (c - 1.0);
+  return BasisFromCovariance(shift + mean_shifted, 0.5 * (cov + cov.transpose()), count, kinds, with_axes);
+}
 
 SynergyBasis ComputeBasis(const Eigen::MatrixXd& samples, const std::vector<CoordinateKind>& kinds) {
   return ComputeBasisImpl(samples, kinds, "samples");

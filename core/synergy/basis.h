@@ -3,6 +3,7 @@
 // set of configuration (or velocity) samples.
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 namespace synergos::synergy {
@@ -34,5 +35,20 @@ SynergyBasis ComputeBasis(const Eigen::MatrixXd& samples, const std::vector<Coor
 /// EstimateVelocities in finite_difference.h). Velocities are never wrapped, so every coordinate is
 /// kLinear. @throws InvalidArgument (field "velocities") as ComputeBasis.
 SynergyBasis ComputeFirstOrderBasis(const Eigen::MatrixXd& velocities);
+
+/// The basis of a known mean and covariance: the eigen-decomposition sorted by decreasing variance,
+/// with the sign rule above. `with_axes = false` leaves `axes` empty (σ, μ and Σ are all that the
+/// task likeness reads, and eigenvalues alone are several times cheaper).
+/// @throws InvalidArgument naming `field` if the decomposition does not converge.
+SynergyBasis BasisFromCovariance(Eigen::VectorXd mean, Eigen::MatrixXd covariance, int num_samples,
+                                 const std::vector<CoordinateKind>& kinds, bool with_axes = true,
+                                 const std::string& field = "samples");
+
+/// The basis that ComputeBasis would give for `count` samples whose values minus `shift` have sum
+/// `sum` (n) and sum of outer products `outer` (n x n, lower triangle read), up to rounding. Lets
+/// the synergy tree, sector tree and phase detection evaluate many splits from running sums.
+SynergyBasis BasisFromMoments(const Eigen::VectorXd& shift, int count, const Eigen::VectorXd& sum,
+                              const Eigen::MatrixXd& outer, const std::vector<CoordinateKind>& kinds,
+                              bool with_axes = true);
 
 }  // namespace synergos::synergy

@@ -53,8 +53,8 @@ PhaseSplit DetectPhaseTransition(const Eigen::VectorXd& times, const Eigen::Matr
     left_outer.selfadjointView<Eigen::Lower>().rankUpdate(row);
     if (s < min) continue;
     const SynergyBasis before =
-        internal::BasisFromMoments(shift, static_cast<int>(s), left_sum, left_outer, kinds);
-    const SynergyBasis after = internal::BasisFromMoments(
+        BasisFromMoments(shift, static_cast<int>(s), left_sum, left_outer, kinds);
+    const SynergyBasis after = BasisFromMoments(
         shift, static_cast<int>(count - s), total_sum - left_sum, total_outer - left_outer, kinds);
     const double l = TaskLikeness(before, after);  // L(Q_t-, Q_t+), Section 5.2.2
     if (l < best.likeness) {

@@ -15,45 +15,6 @@ namespace synergos::synergy {
 namespace internal {
 namespace {
 
-// Eigenvalues only: enough for the task likeness (Eq 3.16-3.17 read μ, Σ and σ), which is all the
-// split objective needs; leaves get full bases from ComputeBasis.
-SynergyBasis MomentsBasis(const Eigen::VectorXd& shift, int count, const Eigen::VectorXd& sum,
-                          const Eigen::MatrixXd& outer, const std::vector<CoordinateKind>& kinds,
-                          bool with_axes) {
-  const Eigen::Index n = shift.size();
-  SynergyBasis basis;
-  const double c = static_cast<double>(count);
-  const Eigen::VectorXd mean_shifted = sum / c;
-  basis.mean = shift + mean_shifted;
-  Eigen::MatrixXd cov = outer.selfadjointView<Eigen::Lower>();
-  cov.noalias() -= c * mean_shifted * mean_shifted.transpose();
-  cov /= (c - 1.0);
-  basis.covariance = 0.5 * (cov + cov.transpose());
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(
-      basis.covariance, with_axes ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
-  if (solver.info() != Eigen::Success) {
-    throw InvalidArgument(
-        "samples", "expected samples whose covariance has an eigen-decomposition; it did not converge");
-  }
-  basis.sigma.resize(n);
-  if (with_axes) basis.axes.resize(n, n);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const Eigen::Index src = n - 1 - j;  // Eigen sorts ascending; bases are by decreasing variance
-    basis.sigma(j) = std::sqrt(std::max(0.0, solver.eigenvalues()(src)));
-    if (!with_axes) continue;
-    Eigen::VectorXd u = solver.eigenvectors().col(src);
-    Eigen::Index largest = 0;
-    for (Eigen::Index i = 1; i < n; ++i) {
-      if (std::abs(u(i)) > std::abs(u(largest))) largest = i;  // basis.h sign rule, ties: lowest index
-    }
-    if (u(largest) < 0) u = -u;
-    basis.axes.col(j) = u;
-  }
-  basis.num_samples = count;
-  basis.kinds = kinds;
-  return basis;
-}
-
 struct Candidate {
   int axis = -1;
   double value = 0.0;
@@ -123,7 +84,7 @@ class KdBuilder {
     const Eigen::VectorXd total_sum = cell_values.colwise().sum().transpose();
     Eigen::MatrixXd total_outer = Eigen::MatrixXd::Zero(m, m);
     total_outer.selfadjointView<Eigen::Lower>().rankUpdate(cell_values.transpose());
-    const SynergyBasis parent = MomentsBasis(shift, count, total_sum, total_outer, kinds_, false);
+    const SynergyBasis parent = BasisFromMoments(shift, count, total_sum, total_outer, kinds_, false);
 
     std::vector<Candidate> best;
     std::vector<std::pair<double, int>> order(static_cast<size_t>(count));
@@ -157,8 +118,8 @@ class KdBuilder {
           left_outer.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
           accumulated = num_left;
         }
-        const SynergyBasis left = MomentsBasis(shift, num_left, left_sum, left_outer, kinds_, false);
-        const SynergyBasis right = MomentsBasis(shift, count - num_left, total_sum - left_sum,
+        const SynergyBasis left = BasisFromMoments(shift, num_left, left_sum, left_outer, kinds_, false);
+        const SynergyBasis right = BasisFromMoments(shift, count - num_left, total_sum - left_sum,
                                                 total_outer - left_outer, kinds_, false);
         // Eq 4.10: f = max(L(P, L), L(P, R)).
         const double f = std::max(TaskLikeness(parent, left), TaskLikeness(parent, right));
@@ -179,11 +140,6 @@ class KdBuilder {
 };
 
 }  // namespace
-
-SynergyBasis BasisFromMoments(const Eigen::VectorXd& shift, int count, const Eigen::VectorXd& sum,
-                              const Eigen::MatrixXd& outer, const std::vector<CoordinateKind>& kinds) {
-  return MomentsBasis(shift, count, sum, outer, kinds, true);
-}
 
 double NormalisedAspectRatio(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                              const Eigen::VectorXd& root_side) {

@@ -125,13 +125,7 @@ SynergyTree BuildSynergyTree(const Eigen::MatrixXd& configurations, const Eigen:
                              const SynergyBox& box, const SynergyTreeParams& params = {});
 
 namespace internal {
-// Shared by the synergy tree, the sector tree and phase detection. NOTE: BasisFromMoments belongs
-// in basis.h; it lives here until the basis owner adopts it.
-
-/// The basis that ComputeBasis would give for `count` samples whose values minus `shift` have sum
-/// `sum` (n) and sum of outer products `outer` (n x n, lower triangle read), up to rounding.
-SynergyBasis BasisFromMoments(const Eigen::VectorXd& shift, int count, const Eigen::VectorXd& sum,
-                              const Eigen::MatrixXd& outer, const std::vector<CoordinateKind>& kinds);
+// Shared by the synergy tree and the sector tree.
 
 /// Longest over shortest of (upper - lower) ./ root_side.
 double NormalisedAspectRatio(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,

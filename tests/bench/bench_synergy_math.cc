@@ -13,6 +13,9 @@
 #include "tests/bench/bench.h"
 
 namespace synergos::bench {
+
+int RunSynergyTreeBench(const std::vector<std::string>& args);  // bench_synergy_tree.cc
+
 namespace {
 
 using synergy::CoordinateKind;
@@ -92,11 +95,12 @@ int RunSynergyBench(const std::vector<std::string>& args) {
       20);
   Metric("human_likeness_1000_segments_ms", human * 1e3, "ms");
   Metric("human_likeness_over_matvec_ratio", human / matvec);
-  return 0;
+  // The tree build on 50,000 samples belongs to the same figures (bench_synergy_tree.cc).
+  return RunSynergyTreeBench(args);
 }
 
 }  // namespace
 
-SYNERGOS_BENCH_SUITE("synergy", "PCA, likeness, human-likeness", RunSynergyBench);
+SYNERGOS_BENCH_SUITE("synergy", "PCA, likeness, human-likeness, synergy tree", RunSynergyBench);
 
 }  // namespace synergos::bench

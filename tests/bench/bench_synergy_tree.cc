@@ -47,6 +47,8 @@ Samples MakeSamples(int count, int n, unsigned seed) {
   return s;
 }
 
+}  // namespace
+
 int RunSynergyTreeBench(const std::vector<std::string>& args) {
   const int count = 50000, n = 12;
   const Samples s = MakeSamples(count, n, 42);
@@ -104,8 +106,6 @@ int RunSynergyTreeBench(const std::vector<std::string>& args) {
   Metric("tree_lookup_over_depth_dots", lookup_s / (dot_s * std::max(1, depth)));
   return 0;
 }
-
-}  // namespace
 
 SYNERGOS_BENCH_SUITE("synergy-tree", "synergy tree build and lookup", RunSynergyTreeBench);
 
