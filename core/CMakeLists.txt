@@ -2,5 +2,8 @@
 add_subdirectory(common)
 add_subdirectory(ik)
 add_subdirectory(robot)
+add_subdirectory(scene)
+add_subdirectory(collision)
 add_subdirectory(synergy)
 add_subdirectory(demo)
+add_subdirectory(mapping)

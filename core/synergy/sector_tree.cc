@@ -20,20 +20,7 @@ double AzimuthOffset(double phi, double phi_min) {
   return d;
 }
 
-void CheckParams(const SectorTreeParams& p) {
-  if (p.min_samples < 2)
-    throw InvalidArgument("params.min_samples", "expected >= 2, got " + std::to_string(p.min_samples));
-  if (!(p.max_aspect_ratio >= 1.0)) {
-    throw InvalidArgument("params.max_aspect_ratio",
-                          "expected >= 1, got " + std::to_string(p.max_aspect_ratio));
-  }
-  if (p.candidates_per_axis < 1) {
-    throw InvalidArgument("params.candidates_per_axis",
-                          "expected >= 1, got " + std::to_string(p.candidates_per_axis));
-  }
-  if (p.max_depth < 0)
-    throw InvalidArgument("params.max_depth", "expected >= 0, got " + std::to_string(p.max_depth));
-}
+void CheckParams(const SectorTreeParams& p) { internal::CheckKdParams(p); }
 
 Eigen::Vector2d Lower(const Sector& s) {
   return {s.rho_min, s.phi_min};

@@ -231,18 +231,7 @@ void ValidateKdNodes(const std::vector<TreeNode>& nodes, int num_leaves, const E
 namespace {
 
 void CheckParams(const SynergyTreeParams& p) {
-  if (p.min_samples < 2)
-    throw InvalidArgument("params.min_samples", "expected >= 2, got " + std::to_string(p.min_samples));
-  if (!(p.max_aspect_ratio >= 1.0)) {
-    throw InvalidArgument("params.max_aspect_ratio",
-                          "expected >= 1, got " + std::to_string(p.max_aspect_ratio));
-  }
-  if (p.candidates_per_axis < 1) {
-    throw InvalidArgument("params.candidates_per_axis",
-                          "expected >= 1, got " + std::to_string(p.candidates_per_axis));
-  }
-  if (p.max_depth < 0)
-    throw InvalidArgument("params.max_depth", "expected >= 0, got " + std::to_string(p.max_depth));
+  internal::CheckKdParams(p);
   if (!(p.velocity_variance > 0.0 && p.velocity_variance <= 1.0)) {
     throw InvalidArgument("params.velocity_variance",
                           "expected a fraction in (0, 1], got " + std::to_string(p.velocity_variance));

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/common/error.h"
+
 #include "core/synergy/basis.h"
 #include "core/synergy/box.h"
 #include "core/synergy/human_likeness.h"
@@ -126,6 +128,25 @@ SynergyTree BuildSynergyTree(const Eigen::MatrixXd& configurations, const Eigen:
 
 namespace internal {
 // Shared by the synergy tree and the sector tree.
+
+/// Checks the kd-partition fields common to SynergyTreeParams and SectorTreeParams.
+/// @throws InvalidArgument naming "params.<field>".
+template <typename Params>
+void CheckKdParams(const Params& p) {
+  if (p.min_samples < 2) {
+    throw InvalidArgument("params.min_samples", "expected >= 2, got " + std::to_string(p.min_samples));
+  }
+  if (!(p.max_aspect_ratio >= 1.0)) {
+    throw InvalidArgument("params.max_aspect_ratio", "expected >= 1, got " + std::to_string(p.max_aspect_ratio));
+  }
+  if (p.candidates_per_axis < 1) {
+    throw InvalidArgument("params.candidates_per_axis",
+                          "expected >= 1, got " + std::to_string(p.candidates_per_axis));
+  }
+  if (p.max_depth < 0) {
+    throw InvalidArgument("params.max_depth", "expected >= 0, got " + std::to_string(p.max_depth));
+  }
+}
 
 /// Longest over shortest of (upper - lower) ./ root_side.
 double NormalisedAspectRatio(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,

@@ -359,7 +359,8 @@
   <capsule link="right_thumb_3_link"/>
 
   <!-- BEGIN generated collision pairs (synergos-collision-pairs) -->
-  <!-- samples=20000 seed=1 always>=0.999: 96 adjacent, 0 always (disabled); 399 never seen colliding (checked; 4 of them proven apart) -->
+  <!-- samples=20000 seed=1 always>=0.999 within margin=0.01 m: always = closer than the planning margin in that share of the samples, which no planner can satisfy; never seen = no contact (zero margin) in any sample -->
+  <!-- 96 adjacent, 6 always (disabled); 399 never seen colliding (checked; 4 of them proven apart) -->
   <disable_collisions link1="body_link" link2="torso_link" reason="adjacent"/>
   <disable_collisions link1="body_link" link2="left_arm_base_link" reason="adjacent"/>
   <disable_collisions link1="body_link" link2="right_arm_base_link" reason="adjacent"/>
@@ -414,10 +415,16 @@
   <disable_collisions link1="left_palm_link" link2="left_middle_0_link" reason="adjacent"/>
   <disable_collisions link1="left_palm_link" link2="left_ring_0_link" reason="adjacent"/>
   <disable_collisions link1="left_palm_link" link2="left_thumb_0_link" reason="adjacent"/>
+  <disable_collisions link1="left_palm_link" link2="left_index_1_link" reason="always"/>
+  <disable_collisions link1="left_palm_link" link2="left_middle_1_link" reason="always"/>
+  <disable_collisions link1="left_palm_link" link2="left_ring_1_link" reason="always"/>
   <disable_collisions link1="right_palm_link" link2="right_index_0_link" reason="adjacent"/>
   <disable_collisions link1="right_palm_link" link2="right_middle_0_link" reason="adjacent"/>
   <disable_collisions link1="right_palm_link" link2="right_ring_0_link" reason="adjacent"/>
   <disable_collisions link1="right_palm_link" link2="right_thumb_0_link" reason="adjacent"/>
+  <disable_collisions link1="right_palm_link" link2="right_index_1_link" reason="always"/>
+  <disable_collisions link1="right_palm_link" link2="right_middle_1_link" reason="always"/>
+  <disable_collisions link1="right_palm_link" link2="right_ring_1_link" reason="always"/>
   <disable_collisions link1="left_index_0_link" link2="left_index_1_link" reason="adjacent"/>
   <disable_collisions link1="left_middle_0_link" link2="left_middle_1_link" reason="adjacent"/>
   <disable_collisions link1="left_ring_0_link" link2="left_ring_1_link" reason="adjacent"/>
@@ -584,11 +591,9 @@
   <never_seen_colliding link1="right_flange" link2="right_middle_tip_link"/>
   <never_seen_colliding link1="right_flange" link2="right_ring_tip_link"/>
   <never_seen_colliding link1="right_flange" link2="right_thumb_tip_link"/>
-  <never_seen_colliding link1="left_palm_link" link2="left_middle_1_link"/>
   <never_seen_colliding link1="left_palm_link" link2="left_index_2_link"/>
   <never_seen_colliding link1="left_palm_link" link2="left_middle_2_link"/>
   <never_seen_colliding link1="left_palm_link" link2="left_ring_2_link"/>
-  <never_seen_colliding link1="right_palm_link" link2="right_middle_1_link"/>
   <never_seen_colliding link1="right_palm_link" link2="right_index_2_link"/>
   <never_seen_colliding link1="right_palm_link" link2="right_middle_2_link"/>
   <never_seen_colliding link1="right_palm_link" link2="right_ring_2_link"/>
@@ -761,6 +766,7 @@
   <never_seen_colliding link1="left_ring_1_link" link2="left_ring_tip_link"/>
   <never_seen_colliding link1="left_ring_1_link" link2="right_index_tip_link"/>
   <never_seen_colliding link1="right_index_1_link" link2="right_ring_1_link"/>
+  <never_seen_colliding link1="right_index_1_link" link2="left_thumb_2_link"/>
   <never_seen_colliding link1="right_index_1_link" link2="right_ring_2_link"/>
   <never_seen_colliding link1="right_index_1_link" link2="right_thumb_2_link"/>
   <never_seen_colliding link1="right_index_1_link" link2="right_index_3_link"/>
@@ -802,6 +808,7 @@
   <never_seen_colliding link1="left_thumb_2_link" link2="right_index_2_link"/>
   <never_seen_colliding link1="left_thumb_2_link" link2="right_index_3_link"/>
   <never_seen_colliding link1="left_thumb_2_link" link2="right_index_tip_link"/>
+  <never_seen_colliding link1="left_thumb_2_link" link2="right_ring_tip_link"/>
   <never_seen_colliding link1="right_middle_2_link" link2="left_middle_3_link"/>
   <never_seen_colliding link1="right_middle_2_link" link2="left_ring_3_link"/>
   <never_seen_colliding link1="right_middle_2_link" link2="left_index_tip_link"/>

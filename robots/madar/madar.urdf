@@ -414,8 +414,8 @@
   </joint>
   <link name="left_thumb_2_link">
     <collision>
-      <origin xyz="0.0 0.0 0.0257" rpy="0.0 0.0 0.0"/>
-      <geometry><cylinder radius="0.014" length="0.0514"/></geometry>
+      <origin xyz="0.0 0.0 0.0327" rpy="0.0 0.0 0.0"/>
+      <geometry><cylinder radius="0.014" length="0.0374"/></geometry>
     </collision>
   </link>
   <joint name="left_thumb_3_joint" type="revolute">
@@ -792,8 +792,8 @@
   </joint>
   <link name="right_thumb_2_link">
     <collision>
-      <origin xyz="0.0 0.0 0.0257" rpy="0.0 0.0 0.0"/>
-      <geometry><cylinder radius="0.014" length="0.0514"/></geometry>
+      <origin xyz="0.0 0.0 0.0327" rpy="0.0 0.0 0.0"/>
+      <geometry><cylinder radius="0.014" length="0.0374"/></geometry>
     </collision>
   </link>
   <joint name="right_thumb_3_joint" type="revolute">

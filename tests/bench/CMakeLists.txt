@@ -1,9 +1,13 @@
 # synergos-bench: each area adds its suite source here (bench_<area>.cc registers itself).
 add_executable(synergos-bench
   bench_main.cc
+  bench_collision.cc
   bench_ik.cc
-  bench_synergy_math.cc
+  bench_mapping.cc
   bench_synergy_tree.cc
+  bench_synergy_math.cc
 )
 target_include_directories(synergos-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(synergos-bench PRIVATE synergos::common synergos::ik synergos::synergy)
+target_link_libraries(synergos-bench PRIVATE synergos::collision synergos::robot synergos::scene)
+target_link_libraries(synergos-bench PRIVATE synergos::mapping)

@@ -1,0 +1,1 @@
+synergos_test(NAME mapping_test SOURCES mapping_test.cc DEPS synergos::mapping)
