@@ -4,6 +4,7 @@ add_executable(synergos-bench
   bench_collision.cc
   bench_ik.cc
   bench_mapping.cc
+  bench_planning.cc
   bench_synergy_tree.cc
   bench_synergy_math.cc
 )
@@ -11,3 +12,4 @@ target_include_directories(synergos-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(synergos-bench PRIVATE synergos::common synergos::ik synergos::synergy)
 target_link_libraries(synergos-bench PRIVATE synergos::collision synergos::robot synergos::scene)
 target_link_libraries(synergos-bench PRIVATE synergos::mapping)
+target_link_libraries(synergos-bench PRIVATE synergos::planning)

@@ -1,0 +1,14 @@
+# OMPL is a private dependency: planner.h, query.h, group_checker.h, thread_pool.h and cancel.h
+# include no OMPL or Boost header. ompl_bridge.h and zos_rrtconnect.h are OMPL-facing.
+synergos_library(NAME planning
+  SOURCES
+    thread_pool.cc
+    group_checker.cc
+    query.cc
+    ompl_bridge.cc
+    zos_rrtconnect.cc
+    planner.cc
+  PUBLIC_DEPS synergos::collision synergos::synergy synergos::robot synergos::common Eigen3::Eigen
+    Threads::Threads
+  PRIVATE_DEPS ${OMPL_LIBRARIES})
+target_include_directories(synergos_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})

@@ -1,0 +1,405 @@
+#include "core/planning/planner.h"
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <random>
+#include <sstream>
+
+#include "core/collision/collision_checker.h"
+#include "core/common/angles.h"
+#include "core/common/error.h"
+#include "core/common/log.h"
+#include "core/planning/group_checker.h"
+#include "core/planning/ompl_bridge.h"
+#include "core/planning/zos_rrtconnect.h"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace synergos::planning {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+constexpr int kDeterministicIterations = 20000;
+
+// Stream tags of MixSeed: the query procedure and the instances draw from unrelated sequences.
+constexpr std::uint64_t kQueryStream = 0x5155455259ull;  // "QUERY"
+
+struct InstanceOutcome {
+  InstanceReport report;
+  std::vector<Eigen::VectorXd> plan;  // group configurations, from the planner's start to goal
+};
+
+void ValidateRequest(const robot::RobotModel& model, const robot::Group& group, const PlanningRequest& r) {
+  const bool zos = r.planner == kZosRrtConnect;
+  if (!zos && r.planner != kRrtConnect) {
+    throw InvalidArgument("planner", std::string("expected \"") + kZosRrtConnect + "\" or \"" + kRrtConnect +
+                                         "\", got \"" + r.planner + "\"");
+  }
+  model.CheckState(r.start_state, "start_state");
+  if (!(std::isfinite(r.allowed_time) && r.allowed_time > 0)) {
+    throw InvalidArgument("allowed_time",
+                          "expected a positive finite time in s, got " + std::to_string(r.allowed_time));
+  }
+  const PlanningParams& p = r.params;
+  if (p.instances < 1) {
+    throw InvalidArgument("instances", "expected n_c >= 1, got " + std::to_string(p.instances));
+  }
+  if (p.max_iterations < 0) {
+    throw InvalidArgument("max_iterations", "expected >= 0, got " + std::to_string(p.max_iterations));
+  }
+  if (!(std::isfinite(p.range) && p.range >= 0)) {
+    throw InvalidArgument("range", "expected a finite range >= 0 in rad, got " + std::to_string(p.range));
+  }
+  const int n = static_cast<int>(group.variables.size());
+  if (zos && !r.box) {
+    throw InvalidArgument("box", std::string("planner \"") + kZosRrtConnect +
+                                     "\" plans in B_k and needs a synergy box; none was given");
+  }
+  if (r.box) {
+    if (r.box->ambient_dimension() != n) {
+      throw InvalidArgument("box", "expected a box over the " + std::to_string(n) + " coordinates of group " +
+                                       group.name + ", got " + std::to_string(r.box->ambient_dimension()));
+    }
+    if (zos && r.box->dimension() < 1) {
+      throw InvalidArgument("box", "expected B_k with k >= 1, got k = 0 (a single point)");
+    }
+  }
+  if (r.goal.empty()) throw InvalidArgument("goal", "expected a goal state, list or sampler");
+}
+
+std::string DescribeContacts(const std::vector<collision::Contact>& contacts) {
+  std::ostringstream s;
+  for (std::size_t i = 0; i < contacts.size() && i < 5; ++i) {
+    s << (i ? ", " : "") << contacts[i].body_a << "-" << contacts[i].body_b;
+  }
+  if (contacts.size() > 5) s << ", ... (" << contacts.size() << " pairs)";
+  return s.str();
+}
+
+}  // namespace
+
+const char* ToString(PlanningStatus status) {
+  switch (status) {
+    case PlanningStatus::kSolved:
+      return "solved";
+    case PlanningStatus::kTimeout:
+      return "timeout";
+    case PlanningStatus::kCancelled:
+      return "cancelled";
+    case PlanningStatus::kInvalidStart:
+      return "invalid_start";
+    case PlanningStatus::kInvalidGoal:
+      return "invalid_goal";
+    case PlanningStatus::kNoValidQuery:
+      return "no_valid_query";
+    case PlanningStatus::kNotSolved:
+      return "not_solved";
+  }
+  return "unknown";
+}
+
+MotionPlanner::MotionPlanner(collision::CollisionWorldPtr world, ThreadPool& pool)
+    : world_(std::move(world)), pool_(pool) {
+  if (!world_) throw InvalidArgument("world", "expected a collision world, got null");
+}
+
+PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const CancellationToken* cancel) const {
+  InstallOmplLogHandler();
+  const Clock::time_point t0 = Clock::now();
+  const robot::RobotModel& model = world_->robot();
+  const robot::Group& group = model.FindGroup(request.group);
+  ValidateRequest(model, group, request);
+  const bool zos = request.planner == kZosRrtConnect;
+  const PlanningParams& params = request.params;
+
+  PlanningResult result;
+  result.seed = request.seed
+                    ? *request.seed
+                    : (static_cast<std::uint64_t>(std::random_device{}()) << 32) ^ std::random_device{}();
+  CancellationToken job(cancel);
+  job.SetTimeout(request.allowed_time);
+  auto finish = [&](PlanningStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    result.total_seconds = Seconds(t0, Clock::now());
+    return result;
+  };
+  auto stop_status = [&]() {
+    return cancel != nullptr && cancel->IsCancelled() ? PlanningStatus::kCancelled : PlanningStatus::kTimeout;
+  };
+
+  // GroupPairs' precondition: the pairs the group cannot move are checked once, on the start.
+  // NOTE: without margin (contact only). Those pairs keep their distance during the whole plan, so
+  // the planning margin (padding against what happens between checked states of a motion) adds
+  // nothing for them; and MADAR's open thumbs sit 0.59 mm from the palm (docs/madar.md), inside
+  // any margin. The group's own pairs are checked at the planning margin by the query procedure.
+  {
+    collision::CollisionChecker all(world_);
+    if (all.InCollision(request.start_state, *world_->AllPairs(), collision::Margin::kNone)) {
+      const auto contacts = all.Contacts(request.start_state, *world_->AllPairs(), collision::Margin::kNone);
+      return finish(PlanningStatus::kInvalidStart, "start_state in collision: " + DescribeContacts(contacts));
+    }
+  }
+
+  // ---- query procedure (Section 4.2.2, Fig 4.3) ----
+  const Clock::time_point tq = Clock::now();
+  GroupChecker query_checker(world_, request.group, request.start_state, params.motion_resolution_rad);
+  const ConfigurationSet start_set =
+      request.start_set.empty() ? ConfigurationSet::Single(model.GetGroupValues(group, request.start_state))
+                                : request.start_set;
+  std::mt19937_64 query_rng(MixSeed(result.seed, kQueryStream) ^ (result.seed << 32));
+  const QuerySelection selection = SelectQueries(start_set, request.goal, request.box.get(), params.query,
+                                                 params.instances, query_checker, query_rng, job);
+  result.query_seconds = Seconds(tq, Clock::now());
+  result.query_collision_checks = query_checker.collision_checks();
+  result.collision_checks = result.query_collision_checks;
+  result.num_valid_queries = selection.num_valid;
+  result.num_query_attempts = selection.num_attempts;
+  if (selection.queries.empty()) {
+    if (cancel != nullptr && cancel->IsCancelled()) return finish(PlanningStatus::kCancelled, "cancelled");
+    if (selection.start_set_empty && !selection.stopped) {
+      return finish(PlanningStatus::kInvalidStart,
+                    "no start candidate is valid" +
+                        std::string(request.box ? " with a valid projection onto B_k" : ""));
+    }
+    if (selection.goal_set_empty && !selection.stopped) {
+      return finish(
+          PlanningStatus::kInvalidGoal,
+          "no goal candidate is valid" + std::string(request.box ? " with a valid projection onto B_k" : ""));
+    }
+    if (job.ShouldStop()) return finish(stop_status(), "stopped while sampling queries");
+    return finish(PlanningStatus::kNoValidQuery, "no query met conditions (a) and (b) after " +
+                                                     std::to_string(selection.num_attempts) + " candidates");
+  }
+
+  // ---- the race ----
+  const int n = params.instances;
+  const int num_queries = static_cast<int>(selection.queries.size());
+  const int budget = params.max_iterations > 0 ? params.max_iterations
+                                               : (request.deterministic ? kDeterministicIterations : 0);
+  std::vector<std::unique_ptr<CancellationToken>> tokens;
+  tokens.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) tokens.push_back(std::make_unique<CancellationToken>(&job));
+  std::vector<InstanceOutcome> outcomes(static_cast<std::size_t>(n));
+  std::atomic<int> race_winner{-1};
+  std::mutex best_mutex;
+  int best = -1;  // deterministic mode: lowest successful index
+
+  auto run_instance = [&](std::size_t index) {
+    const int i = static_cast<int>(index);
+    InstanceOutcome& out = outcomes[index];
+    InstanceReport& rep = out.report;
+    rep.index = i;
+    rep.seed = MixSeed(result.seed, static_cast<std::uint64_t>(i) + 1);
+    rep.query = i % num_queries;
+    const Clock::time_point ts = Clock::now();
+    CancellationToken& token = *tokens[index];
+    auto note_stop = [&] {
+      const Clock::time_point now = Clock::now();
+      rep.search_seconds = Seconds(ts, now);
+      const Clock::time_point stop_time = token.StopTime();
+      if (stop_time != Clock::time_point::max()) {
+        rep.stopped = true;
+        rep.stop_latency_seconds = std::max(0.0, Seconds(stop_time, now));
+      }
+    };
+    if (token.ShouldStop()) {
+      note_stop();
+      return;
+    }
+    const Query& query = selection.queries[static_cast<std::size_t>(rep.query)];
+    GroupChecker checker(world_, request.group, request.start_state, params.motion_resolution_rad);
+    std::shared_ptr<ob::StateSpace> space;
+    const GroupValuesMap* map = nullptr;
+    if (zos) {
+      auto bk = std::make_shared<BkStateSpace>(request.box, checker.continuous());
+      map = bk.get();
+      space = bk;
+    } else {
+      auto gs = std::make_shared<GroupStateSpace>(model, group);
+      map = gs.get();
+      space = gs;
+    }
+    SeedSamplers(*space, rep.seed);
+    auto si = std::make_shared<ob::SpaceInformation>(space);
+    si->setStateValidityChecker(std::make_shared<GroupValidityChecker>(si, *map, checker));
+    si->setMotionValidator(std::make_shared<GroupMotionValidator>(si, *map, checker, &token));
+    si->setup();
+    ob::ScopedState<> start(space), goal(space);
+    map->FromGroupValues(zos ? query.start_in_box : query.start, start.get());
+    map->FromGroupValues(zos ? query.goal_in_box : query.goal, goal.get());
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+    pdef->setStartAndGoalStates(start, goal);
+
+    ob::PlannerPtr planner;
+    ZosRrtConnect* zos_planner = nullptr;
+    if (zos) {
+      auto p = std::make_shared<ZosRrtConnect>(si);
+      p->setRange(params.range);
+      p->setMaxIterations(static_cast<unsigned int>(budget));
+      zos_planner = p.get();
+      planner = p;
+    } else {
+      auto p = std::make_shared<og::RRTConnect>(si);
+      if (params.range > 0) p->setRange(params.range);
+      planner = p;
+    }
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    std::int64_t evaluations = 0;
+    // ZOS counts its own iterations; RRTConnect's budget is its termination condition's
+    // evaluations (one per iteration, plus one for the first goal).
+    const auto ptc = TerminationCondition(token, zos ? 0 : budget, &evaluations);
+    const ob::PlannerStatus status = planner->solve(ptc);
+    rep.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
+    if (zos_planner != nullptr) {
+      rep.iterations = static_cast<std::int64_t>(zos_planner->iterations());
+      rep.tree_nodes = static_cast<std::int64_t>(zos_planner->tree_nodes());
+    } else {
+      rep.iterations = std::max<std::int64_t>(0, evaluations - 1);
+      ob::PlannerData data(si);
+      planner->getPlannerData(data);
+      rep.tree_nodes = data.numVertices();
+    }
+    rep.collision_checks = checker.collision_checks();
+    if (rep.solved) {
+      auto& path = static_cast<og::PathGeometric&>(*pdef->getSolutionPath());
+      Eigen::VectorXd q(map->group_size());
+      for (const ob::State* s : path.getStates()) {
+        map->ToGroupValues(s, q);
+        out.plan.push_back(q);
+      }
+      if (!request.deterministic) {
+        int expected = -1;
+        if (race_winner.compare_exchange_strong(expected, i)) {
+          for (int j = 0; j < n; ++j) {
+            if (j != i) tokens[static_cast<std::size_t>(j)]->Cancel();
+          }
+        }
+      } else {
+        std::lock_guard<std::mutex> lock(best_mutex);
+        if (best < 0 || i < best) best = i;
+        for (int j = i + 1; j < n; ++j) tokens[static_cast<std::size_t>(j)]->Cancel();
+      }
+    }
+    note_stop();
+    if (rep.solved) {
+      rep.stopped = false;
+      rep.stop_latency_seconds = -1.0;
+    }
+  };
+
+  const Clock::time_point tr = Clock::now();
+  pool_.RunJob(static_cast<std::size_t>(n), [&](std::size_t index) {
+    try {
+      run_instance(index);
+    } catch (...) {
+      // One failing instance must not leave the others running until the deadline.
+      for (auto& t : tokens) t->Cancel();
+      throw;
+    }
+  });
+  result.search_seconds = Seconds(tr, Clock::now());
+
+  for (const auto& o : outcomes) {
+    result.collision_checks += o.report.collision_checks;
+    result.instances.push_back(o.report);
+  }
+  const int winner = request.deterministic ? best : race_winner.load();
+  if (winner < 0) {
+    if (cancel != nullptr && cancel->IsCancelled()) return finish(PlanningStatus::kCancelled, "cancelled");
+    if (job.IsExpired()) return finish(PlanningStatus::kTimeout, "no instance succeeded before the deadline");
+    return finish(PlanningStatus::kNotSolved, "every instance used its iteration budget (" +
+                                                  std::to_string(budget) + ") without success");
+  }
+  const InstanceOutcome& win = outcomes[static_cast<std::size_t>(winner)];
+  const Query& query = selection.queries[static_cast<std::size_t>(win.report.query)];
+  result.winning_instance = winner;
+  result.winning_seed = win.report.seed;
+  result.winning_query = win.report.query;
+  result.iterations = win.report.iterations;
+  result.tree_nodes = win.report.tree_nodes;
+
+  // q_start -> q'_start + plan + q'_goal -> q_goal (Fig 4.3). For RRTConnect the plan's ends are
+  // q_start and q_goal themselves (up to the SO2 wrap of a continuous joint).
+  auto differs = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return (a - b).lpNorm<Eigen::Infinity>() > 1e-9;
+  };
+  std::vector<Eigen::VectorXd>& path = result.path;
+  if (zos) {
+    path.push_back(query.start);
+    for (const auto& q : win.plan) {
+      if (differs(q, path.back())) path.push_back(q);
+    }
+    if (differs(query.goal, path.back())) path.push_back(query.goal);
+  } else {
+    path = win.plan;
+    path.front() = query.start;
+    path.back() = query.goal;
+  }
+  result.metrics = ComputePathMetrics(model, group, path, request.box.get(), params.motion_resolution_rad);
+  return finish(PlanningStatus::kSolved, "");
+}
+
+PathMetrics ComputePathMetrics(const robot::RobotModel& model, const robot::Group& group,
+                               const std::vector<Eigen::VectorXd>& path, const synergy::SynergyBox* box,
+                               double resolution_rad) {
+  PathMetrics m;
+  const std::size_t n = group.variables.size();
+  std::vector<bool> continuous(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    continuous[i] = model.variables()[group.variables[i]].topology == robot::Topology::kContinuous;
+  }
+  auto delta = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b, std::size_t i) {
+    const double d = b[static_cast<Eigen::Index>(i)] - a[static_cast<Eigen::Index>(i)];
+    return continuous[i] ? WrapToPi(d) : d;
+  };
+  std::int64_t inside = 0, total = 0;
+  auto sample = [&](const Eigen::VectorXd& q) {
+    ++total;
+    if (box->Contains(AlignToBox(q, *box, continuous), 1e-6)) ++inside;
+  };
+  for (std::size_t s = 0; s + 1 < path.size(); ++s) {
+    double largest = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = std::abs(delta(path[s], path[s + 1], i));
+      m.joint_motion_rad += d;
+      largest = std::max(largest, d);
+    }
+    if (box != nullptr) {
+      const int steps = std::max(1, static_cast<int>(std::ceil(largest / resolution_rad)));
+      Eigen::VectorXd q(static_cast<Eigen::Index>(n));
+      for (int k = 0; k < steps; ++k) {
+        const double t = static_cast<double>(k) / steps;
+        for (std::size_t i = 0; i < n; ++i) {
+          q[static_cast<Eigen::Index>(i)] =
+              path[s][static_cast<Eigen::Index>(i)] + t * delta(path[s], path[s + 1], i);
+        }
+        sample(q);
+      }
+    }
+  }
+  if (box != nullptr && !path.empty()) {
+    sample(path.back());
+    m.fraction_in_box = static_cast<double>(inside) / static_cast<double>(total);
+  }
+  return m;
+}
+
+}  // namespace synergos::planning

@@ -1,0 +1,158 @@
+#pragma once
+// The planning job API (docs/planning.md): a PlanningRequest in, a PlanningResult out. One call
+// runs the query procedure of thesis Section 4.2.2 (query.h), then races n_c planner instances on
+// a shared ThreadPool; the first success wins and stops the others. OMPL stays behind this header:
+// including it costs Eigen, the collision and synergy headers and the standard library.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/collision/collision_world.h"
+#include "core/planning/cancel.h"
+#include "core/planning/query.h"
+#include "core/planning/thread_pool.h"
+#include "core/synergy/box.h"
+
+namespace synergos::planning {
+
+/// Planner ids of PlanningRequest::planner.
+inline constexpr const char* kZosRrtConnect = "zos_rrtconnect";  ///< ZosRrtConnect in B_k
+inline constexpr const char* kRrtConnect = "rrtconnect";         ///< OMPL's RRTConnect, full group space
+
+/// Tunables of a planning job. Every field: default, unit, valid range.
+struct PlanningParams {
+  /// n_c: planner instances raced, >= 1. Default 10 (thesis 4.2.3). Instance i solves query
+  /// i mod (number of selected queries), with its own seed.
+  int instances = 10;
+  /// Iteration budget per instance, >= 0; 0 = none (deterministic mode then uses 20000).
+  /// Default 0.
+  int max_iterations = 0;
+  /// ε, the largest tree step, rad (state-space units), >= 0; 0 = 0.2 x the planning space's
+  /// maximum extent (OMPL's rule for RRTConnect). Default 1.0: OMPL's rule gives 8.7 rad for the
+  /// 12-D arms (±2π limits), steps that nearly always collide (docs/planning.md).
+  double range = 1.0;
+  /// Largest joint step between collision-checked states of a straight motion, rad, > 0.
+  /// Default 0.02 (prismatic joints: 0.01 m).
+  double motion_resolution_rad = 0.02;
+  /// The query procedure (N_c, condition (a) threshold, attempts).
+  QueryParams query;
+};
+
+struct PlanningRequest {
+  /// Planning group, e.g. "arms" (robots/madar/madar.groups.xml).
+  std::string group;
+  /// Full robot state: the joints outside the group keep these values; checked against every
+  /// collision pair (AllPairs) before planning.
+  Eigen::VectorXd start_state;
+  /// C_start, group configurations. Empty: the group's values in start_state.
+  ConfigurationSet start_set;
+  /// C_goal, group configurations: a single state, a list or a sampler.
+  ConfigurationSet goal;
+  /// kZosRrtConnect (needs `box`) or kRrtConnect.
+  std::string planner = kZosRrtConnect;
+  /// The synergy box B_k over the group's coordinates (ambient dimension = group size, k >= 1).
+  /// Required by kZosRrtConnect; with kRrtConnect it only selects the queries (so the baseline
+  /// races the same queries) and measures the path's fraction in B_k.
+  std::shared_ptr<const synergy::SynergyBox> box;
+  /// Wall-clock budget of the whole call (query procedure and search), s, > 0. Default 5.
+  double allowed_time = 5.0;
+  /// Seed of the query procedure and of every instance (instance i: MixSeed(seed, i)). Absent: a
+  /// seed drawn from std::random_device, reported in PlanningResult::seed.
+  std::optional<std::uint64_t> seed;
+  /// Fixed iteration budgets (PlanningParams::max_iterations, default 20000) and lowest-index
+  /// success wins: the same request and seed give the same path, provided the budgets finish
+  /// before the deadline. Slower than racing: an instance stops only when a lower one succeeded.
+  bool deterministic = false;
+  PlanningParams params;
+};
+
+enum class PlanningStatus {
+  kSolved,
+  kTimeout,       ///< the deadline passed before any instance succeeded
+  kCancelled,     ///< the caller's token was cancelled
+  kInvalidStart,  ///< start_state in collision, or no valid start candidate
+  kInvalidGoal,   ///< no valid goal candidate
+  kNoValidQuery,  ///< candidates exist but no query satisfied conditions (a) and (b) in time
+  kNotSolved,     ///< every instance used its iteration budget without success
+};
+const char* ToString(PlanningStatus status);
+
+/// What one planner instance did.
+struct InstanceReport {
+  int index = 0;
+  std::uint64_t seed = 0;  ///< OMPL local seed base of this instance
+  int query = 0;           ///< index into the selected queries
+  bool solved = false;
+  bool stopped = false;  ///< returned because the race was won or the job stopped
+  std::int64_t iterations = 0;
+  std::int64_t tree_nodes = 0;
+  std::int64_t collision_checks = 0;
+  double search_seconds = 0.0;  ///< from this instance's start to its return
+  /// From the moment the race was won (or the job stopped) to this instance's return, s; -1 when
+  /// it finished on its own.
+  double stop_latency_seconds = -1.0;
+};
+
+struct PathMetrics {
+  /// Σ over segments of Σ over joints |Δq_j| (continuous joints the shorter way), rad.
+  double joint_motion_rad = 0.0;
+  /// Fraction of the path (sampled at the motion resolution) inside B_k (tolerance 1e-6); -1
+  /// without a box.
+  double fraction_in_box = -1.0;
+};
+
+struct PlanningResult {
+  PlanningStatus status = PlanningStatus::kNotSolved;
+  std::string message;  ///< why it was not solved, for logs and RPC details
+  /// Group configurations: q_start [, q'_start], plan, [q'_goal,] q_goal. Consecutive states are
+  /// joined by straight, collision-checked motions.
+  std::vector<Eigen::VectorXd> path;
+  PathMetrics metrics;
+  std::uint64_t seed = 0;  ///< the request's seed (drawn when absent)
+  int winning_instance = -1;
+  std::uint64_t winning_seed = 0;
+  int winning_query = -1;
+  /// Wall-clock seconds: the whole call, its query procedure, its race (pool start to last
+  /// instance's return).
+  double total_seconds = 0.0;
+  double query_seconds = 0.0;
+  double search_seconds = 0.0;
+  std::int64_t iterations = 0;        ///< of the winner
+  std::int64_t tree_nodes = 0;        ///< of the winner
+  std::int64_t collision_checks = 0;  ///< all instances plus the query procedure
+  std::int64_t query_collision_checks = 0;
+  int num_valid_queries = 0;   ///< collected by the query procedure (<= N_c)
+  int num_query_attempts = 0;  ///< candidates drawn or visited
+  std::vector<InstanceReport> instances;
+};
+
+/// Plans for one robot in one scene version. Thread-safe: concurrent Plan() calls share the world
+/// and the pool; each instance builds its own checker and OMPL objects.
+class MotionPlanner {
+ public:
+  /// @pre `pool` outlives this object.
+  MotionPlanner(collision::CollisionWorldPtr world, ThreadPool& pool);
+
+  /// @param cancel optional: cancelling it stops the call (status kCancelled).
+  /// @throws InvalidArgument naming the request field for a malformed request (unknown planner,
+  ///         box of the wrong dimension, bad sizes, NaN, non-positive time); NotFound for an
+  ///         unknown group. Planning outcomes are statuses, not exceptions.
+  PlanningResult Plan(const PlanningRequest& request, const CancellationToken* cancel = nullptr) const;
+
+  const collision::CollisionWorld& world() const { return *world_; }
+
+ private:
+  collision::CollisionWorldPtr world_;
+  ThreadPool& pool_;
+};
+
+/// PathMetrics of `path` (group configurations of `group`); `box` may be null.
+PathMetrics ComputePathMetrics(const robot::RobotModel& model, const robot::Group& group,
+                               const std::vector<Eigen::VectorXd>& path, const synergy::SynergyBox* box,
+                               double resolution_rad = 0.02);
+
+}  // namespace synergos::planning

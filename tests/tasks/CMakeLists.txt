@@ -1,0 +1,1 @@
+synergos_test(NAME tasks_test SOURCES tasks_test.cc DEPS synergos::tasks)
