@@ -1,0 +1,74 @@
+#pragma once
+// The scenes of one robot (docs/server.md, "Scenes"): the current immutable scene with its padding,
+// plus the most recent versions for GetScene and Evaluation. A SceneVersion's CollisionWorld is
+// built the first time a call needs it and then shared by every call on that version.
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "core/collision/collision_world.h"
+#include "core/robot/robot_model.h"
+#include "core/scene/scene.h"
+
+namespace synergos::server {
+
+class SceneVersion {
+ public:
+  SceneVersion(robot::RobotModelPtr robot, scene::ScenePtr scene, collision::CollisionParams padding)
+      : robot_(std::move(robot)), scene_(std::move(scene)), padding_(padding) {}
+
+  std::uint64_t version() const { return scene_->version(); }
+  const scene::ScenePtr& scene() const { return scene_; }
+  const collision::CollisionParams& padding() const { return padding_; }
+  /// The collision world of this version, built on first use (thread-safe; a failed build is
+  /// retried by the next caller).
+  /// @throws as CollisionWorld::Build.
+  collision::CollisionWorldPtr World() const;
+
+ private:
+  robot::RobotModelPtr robot_;
+  scene::ScenePtr scene_;
+  collision::CollisionParams padding_;
+  mutable std::mutex world_mutex_;
+  mutable collision::CollisionWorldPtr world_;
+};
+
+using SceneVersionPtr = std::shared_ptr<const SceneVersion>;
+
+class SceneRegistry {
+ public:
+  /// `initial` becomes the current version; `history` (>= 1) versions are held.
+  SceneRegistry(robot::RobotModelPtr robot, scene::ScenePtr initial, collision::CollisionParams padding,
+                std::size_t history);
+
+  SceneVersionPtr Current() const;
+  /// A held version. @throws NotFound naming the version and the held range.
+  SceneVersionPtr Get(std::uint64_t version) const;
+  std::vector<std::uint64_t> HeldVersions() const;
+
+  /// What an update makes of the current version: the next scene (its version must be current + 1,
+  /// as Scene::Apply gives) and its padding.
+  struct Next {
+    scene::ScenePtr scene;
+    collision::CollisionParams padding;
+  };
+  /// Runs `update` on the current version under the writers' lock and publishes its result.
+  /// `expected_version` 0 accepts any current version.
+  /// @throws FailedPrecondition (field "expected_version") when the current version differs;
+  ///         whatever `update` throws (nothing is published then).
+  SceneVersionPtr Update(std::uint64_t expected_version,
+                         const std::function<Next(const SceneVersion& current)>& update);
+
+ private:
+  robot::RobotModelPtr robot_;
+  std::size_t history_;
+  std::mutex writer_mutex_;        // serialises updates (held while `update` runs)
+  mutable std::mutex state_mutex_; // guards versions_ (held briefly)
+  std::deque<SceneVersionPtr> versions_;  // oldest first; back() is current
+};
+
+}  // namespace synergos::server

@@ -1,0 +1,28 @@
+# Integration tests of synergosd: the real binary on a loopback port, a C++ client (server_test)
+# and a Python client (python_client_test.py, Debian's python3-grpcio).
+find_package(gRPC CONFIG REQUIRED)
+
+# The standard health protocol's messages and client code, for the test's readiness check.
+add_library(synergos_test_health STATIC grpc/health/v1/health.proto)
+protobuf_generate(TARGET synergos_test_health LANGUAGE cpp
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR} PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+protobuf_generate(TARGET synergos_test_health LANGUAGE grpc
+  GENERATE_EXTENSIONS .grpc.pb.h .grpc.pb.cc
+  PLUGIN "protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>"
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR} PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(synergos_test_health PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(synergos_test_health PUBLIC protobuf::libprotobuf gRPC::grpc++)
+target_compile_options(synergos_test_health PRIVATE -Wno-all -Wno-extra)
+
+synergos_test(NAME server_test
+  SOURCES server_test.cc
+  DEPS synergos::proto_api synergos_test_health synergos::robot synergos::synergy_storage
+  LABELS integration)
+target_compile_definitions(server_test PRIVATE SYNERGOSD_PATH="$<TARGET_FILE:synergosd>")
+add_dependencies(server_test synergosd)
+
+add_test(NAME server_python_client
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_client_test.py
+          --synergosd $<TARGET_FILE:synergosd>
+          --proto-dir ${PROJECT_SOURCE_DIR}/proto)
+set_tests_properties(server_python_client PROPERTIES LABELS integration TIMEOUT 180)
