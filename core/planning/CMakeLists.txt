@@ -7,6 +7,11 @@ synergos_library(NAME planning
     query.cc
     ompl_bridge.cc
     zos_rrtconnect.cc
+    first_order.cc
+    vf_rrt.cc
+    fos_kpiece.cc
+    potential_field.cc
+    hd_rrtstar.cc
     planner.cc
   PUBLIC_DEPS synergos::collision synergos::synergy synergos::robot synergos::common Eigen3::Eigen
     Threads::Threads

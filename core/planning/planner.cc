@@ -19,7 +19,9 @@
 #include "core/common/angles.h"
 #include "core/common/error.h"
 #include "core/common/log.h"
+#include "core/planning/first_order.h"
 #include "core/planning/group_checker.h"
+#include "core/planning/hd_rrtstar.h"
 #include "core/planning/ompl_bridge.h"
 #include "core/planning/zos_rrtconnect.h"
 
@@ -47,9 +49,13 @@ struct InstanceOutcome {
 
 void ValidateRequest(const robot::RobotModel& model, const robot::Group& group, const PlanningRequest& r) {
   const bool zos = r.planner == kZosRrtConnect;
-  if (!zos && r.planner != kRrtConnect) {
-    throw InvalidArgument("planner", std::string("expected \"") + kZosRrtConnect + "\" or \"" + kRrtConnect +
-                                         "\", got \"" + r.planner + "\"");
+  if (!zos && r.planner != kRrtConnect && !IsAnytimePlanner(r.planner) && !IsFirstOrderPlanner(r.planner)) {
+    std::string known;
+    for (const char* id : {kZosRrtConnect, kRrtConnect, kHdRrtStar, kRrtStar, kVfRrt, kVfRrtOriginal, kFosKpiece,
+                           kFosBkpiece}) {
+      known += (known.empty() ? "\"" : ", \"") + std::string(id) + "\"";
+    }
+    throw InvalidArgument("planner", "expected one of " + known + ", got \"" + r.planner + "\"");
   }
   model.CheckState(r.start_state, "start_state");
   if (!(std::isfinite(r.allowed_time) && r.allowed_time > 0)) {
@@ -81,6 +87,8 @@ void ValidateRequest(const robot::RobotModel& model, const robot::Group& group, 
     }
   }
   if (r.goal.empty()) throw InvalidArgument("goal", "expected a goal state, list or sampler");
+  ValidateHdRequest(r, n);
+  ValidateFirstOrderRequest(r.planner, r.synergy_tree.get(), n);
 }
 
 std::string DescribeContacts(const std::vector<collision::Contact>& contacts) {
@@ -126,6 +134,9 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
   const robot::Group& group = model.FindGroup(request.group);
   ValidateRequest(model, group, request);
   const bool zos = request.planner == kZosRrtConnect;
+  // Anytime planners (HD-RRT*, RRT*) run to the deadline, budget or cost target; lowest cost wins.
+  const bool anytime = IsAnytimePlanner(request.planner);
+  const bool in_box = zos || (request.planner == kHdRrtStar && request.hd.in_box);
   const PlanningParams& params = request.params;
 
   PlanningResult result;
@@ -227,7 +238,7 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
     GroupChecker checker(world_, request.group, request.start_state, params.motion_resolution_rad);
     std::shared_ptr<ob::StateSpace> space;
     const GroupValuesMap* map = nullptr;
-    if (zos) {
+    if (in_box) {
       auto bk = std::make_shared<BkStateSpace>(request.box, checker.continuous());
       map = bk.get();
       space = bk;
@@ -242,14 +253,21 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
     si->setMotionValidator(std::make_shared<GroupMotionValidator>(si, *map, checker, &token));
     si->setup();
     ob::ScopedState<> start(space), goal(space);
-    map->FromGroupValues(zos ? query.start_in_box : query.start, start.get());
-    map->FromGroupValues(zos ? query.goal_in_box : query.goal, goal.get());
+    map->FromGroupValues(in_box ? query.start_in_box : query.start, start.get());
+    map->FromGroupValues(in_box ? query.goal_in_box : query.goal, goal.get());
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);
     pdef->setStartAndGoalStates(start, goal);
 
     ob::PlannerPtr planner;
     ZosRrtConnect* zos_planner = nullptr;
-    if (zos) {
+    HdRrtStar* hd_planner = nullptr;
+    if (anytime) {
+      planner = MakeAnytimePlanner(request, world_, si, pdef, *map, in_box ? query.goal_in_box : query.goal,
+                                   checker.continuous(), rep.seed, budget, &hd_planner);
+    } else if (IsFirstOrderPlanner(request.planner)) {
+      // Seed 0: the planner seeds its RNG from this instance's seeded sampler.
+      planner = MakeFirstOrderPlanner(request.planner, si, request.synergy_tree, params.range, 0);
+    } else if (zos) {
       auto p = std::make_shared<ZosRrtConnect>(si);
       p->setRange(params.range);
       p->setMaxIterations(static_cast<unsigned int>(budget));
@@ -265,12 +283,16 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
     std::int64_t evaluations = 0;
     // ZOS counts its own iterations; RRTConnect's budget is its termination condition's
     // evaluations (one per iteration, plus one for the first goal).
-    const auto ptc = TerminationCondition(token, zos ? 0 : budget, &evaluations);
+    const auto ptc = TerminationCondition(token, zos || hd_planner != nullptr ? 0 : budget, &evaluations);
     const ob::PlannerStatus status = planner->solve(ptc);
     rep.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
     if (zos_planner != nullptr) {
       rep.iterations = static_cast<std::int64_t>(zos_planner->iterations());
       rep.tree_nodes = static_cast<std::int64_t>(zos_planner->tree_nodes());
+    } else if (hd_planner != nullptr) {
+      rep.iterations = static_cast<std::int64_t>(hd_planner->iterations());
+      rep.tree_nodes = static_cast<std::int64_t>(hd_planner->tree_nodes());
+      rep.first_solution_seconds = hd_planner->first_solution_seconds();
     } else {
       rep.iterations = std::max<std::int64_t>(0, evaluations - 1);
       ob::PlannerData data(si);
@@ -285,7 +307,15 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
         map->ToGroupValues(s, q);
         out.plan.push_back(q);
       }
-      if (!request.deterministic) {
+      if (anytime) {
+        rep.cost = path.cost(pdef->getOptimizationObjective()).value();
+        // The lowest cost wins after every instance returned; reaching the cost target ends the race.
+        if (!request.deterministic && params.cost_target > 0 && rep.cost < params.cost_target) {
+          for (int j = 0; j < n; ++j) {
+            if (j != i) tokens[static_cast<std::size_t>(j)]->Cancel();
+          }
+        }
+      } else if (!request.deterministic) {
         int expected = -1;
         if (race_winner.compare_exchange_strong(expected, i)) {
           for (int j = 0; j < n; ++j) {
@@ -321,7 +351,14 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
     result.collision_checks += o.report.collision_checks;
     result.instances.push_back(o.report);
   }
-  const int winner = request.deterministic ? best : race_winner.load();
+  int winner = request.deterministic ? best : race_winner.load();
+  if (anytime) {
+    winner = -1;  // lowest cost, ties to the lowest index
+    for (int i = 0; i < n; ++i) {
+      const InstanceReport& r = outcomes[static_cast<std::size_t>(i)].report;
+      if (r.solved && (winner < 0 || r.cost < outcomes[static_cast<std::size_t>(winner)].report.cost)) winner = i;
+    }
+  }
   if (winner < 0) {
     if (cancel != nullptr && cancel->IsCancelled()) return finish(PlanningStatus::kCancelled, "cancelled");
     if (job.IsExpired()) return finish(PlanningStatus::kTimeout, "no instance succeeded before the deadline");
@@ -333,6 +370,7 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
   result.winning_instance = winner;
   result.winning_seed = win.report.seed;
   result.winning_query = win.report.query;
+  result.cost = win.report.cost;
   result.iterations = win.report.iterations;
   result.tree_nodes = win.report.tree_nodes;
 
@@ -342,7 +380,7 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
     return (a - b).lpNorm<Eigen::Infinity>() > 1e-9;
   };
   std::vector<Eigen::VectorXd>& path = result.path;
-  if (zos) {
+  if (in_box) {
     path.push_back(query.start);
     for (const auto& q : win.plan) {
       if (differs(q, path.back())) path.push_back(q);

@@ -13,15 +13,24 @@
 
 #include "core/collision/collision_world.h"
 #include "core/planning/cancel.h"
+#include "core/planning/potential_field.h"
 #include "core/planning/query.h"
 #include "core/planning/thread_pool.h"
 #include "core/synergy/box.h"
+#include "core/synergy/synergy_tree.h"
 
 namespace synergos::planning {
 
 /// Planner ids of PlanningRequest::planner.
 inline constexpr const char* kZosRrtConnect = "zos_rrtconnect";  ///< ZosRrtConnect in B_k
 inline constexpr const char* kRrtConnect = "rrtconnect";         ///< OMPL's RRTConnect, full group space
+inline constexpr const char* kHdRrtStar = "hd_rrtstar";          ///< HD-RRT* (hd_rrtstar.h), C or B_k; anytime
+inline constexpr const char* kRrtStar = "rrtstar";                ///< OMPL's RRTstar, path length, C; anytime
+/// First-order planners (first_order.h; need `synergy_tree`), full group space.
+inline constexpr const char* kVfRrt = "vf_rrt";                  ///< VF-RRT with the adaptive λ (Eq 4.12)
+inline constexpr const char* kVfRrtOriginal = "vf_rrt_original";  ///< OMPL's VFRRT (Ko et al. 2014)
+inline constexpr const char* kFosKpiece = "fos_kpiece";          ///< FOS-KPIECE (Section 4.4.2)
+inline constexpr const char* kFosBkpiece = "fos_bkpiece";        ///< FOS-BKPIECE (Algorithms 9-10)
 
 /// Tunables of a planning job. Every field: default, unit, valid range.
 struct PlanningParams {
@@ -40,6 +49,25 @@ struct PlanningParams {
   double motion_resolution_rad = 0.02;
   /// The query procedure (N_c, condition (a) threshold, attempts).
   QueryParams query;
+  /// Anytime planners (kHdRrtStar, kRrtStar): an instance whose best cost falls below this stops,
+  /// and in a race it stops the others; >= 0, 0 = none (run to the deadline or the budget).
+  /// Default 0.
+  double cost_target = 0.0;
+};
+
+/// HD-RRT* (thesis Section 4.3; docs/planning.md "HD-RRT*").
+struct HdRrtStarOptions {
+  /// P: demonstration paths in the group's coordinates (C), each >= 1 configuration.
+  std::vector<std::vector<Eigen::VectorXd>> demonstrations;
+  /// λ, σ of Eq 4.5-4.8 and the numerics of Eq 4.9.
+  PotentialFieldParams field;
+  double p_grad = 0.1;     ///< P_grad of Alg 7, [0, 1]; thesis 0.1
+  double p_bias = 0.1;     ///< P_bias, sampling near the best path, [0, 1]; thesis 0.1
+  double goal_bias = 0.05; ///< probability of sampling q_goal, [0, 1]
+  /// Plan in B_k of PlanningRequest::box (k >= 1) instead of the full group space C.
+  bool in_box = false;
+  /// The arms of Eq 4.7-4.8 (body sets of these groups).
+  std::vector<std::string> arm_groups = {"left_arm", "right_arm"};
 };
 
 struct PlanningRequest {
@@ -52,7 +80,7 @@ struct PlanningRequest {
   ConfigurationSet start_set;
   /// C_goal, group configurations: a single state, a list or a sampler.
   ConfigurationSet goal;
-  /// kZosRrtConnect (needs `box`) or kRrtConnect.
+  /// kZosRrtConnect (needs `box`), kRrtConnect, kHdRrtStar (`hd`; `box` with hd.in_box) or kRrtStar.
   std::string planner = kZosRrtConnect;
   /// The synergy box B_k over the group's coordinates (ambient dimension = group size, k >= 1).
   /// Required by kZosRrtConnect; with kRrtConnect it only selects the queries (so the baseline
@@ -68,6 +96,11 @@ struct PlanningRequest {
   /// before the deadline. Slower than racing: an instance stops only when a lower one succeeded.
   bool deterministic = false;
   PlanningParams params;
+  /// Used by kHdRrtStar only.
+  HdRrtStarOptions hd;
+  /// The synergy tree (its field and its B_k) followed by kVfRrt, kVfRrtOriginal, kFosKpiece and
+  /// kFosBkpiece (required by them, unused by the others); dimension = group size.
+  std::shared_ptr<const synergy::SynergyTree> synergy_tree;
 };
 
 enum class PlanningStatus {
@@ -95,6 +128,10 @@ struct InstanceReport {
   /// From the moment the race was won (or the job stopped) to this instance's return, s; -1 when
   /// it finished on its own.
   double stop_latency_seconds = -1.0;
+  /// Anytime planners: cost of the best path in the planner's objective (HD-RRT*: Eq 4.9; RRT*:
+  /// length), -1 otherwise or unsolved; and seconds from the solve's start to its first solution.
+  double cost = -1.0;
+  double first_solution_seconds = -1.0;
 };
 
 struct PathMetrics {
@@ -121,6 +158,8 @@ struct PlanningResult {
   double total_seconds = 0.0;
   double query_seconds = 0.0;
   double search_seconds = 0.0;
+  /// The winner's InstanceReport::cost (anytime planners: the lowest cost of the race wins).
+  double cost = -1.0;
   std::int64_t iterations = 0;        ///< of the winner
   std::int64_t tree_nodes = 0;        ///< of the winner
   std::int64_t collision_checks = 0;  ///< all instances plus the query procedure

@@ -5,6 +5,8 @@ add_executable(synergos-bench
   bench_ik.cc
   bench_mapping.cc
   bench_planning.cc
+  bench_hd.cc
+  bench_fos.cc
   bench_synergy_tree.cc
   bench_synergy_math.cc
 )
@@ -13,3 +15,6 @@ target_link_libraries(synergos-bench PRIVATE synergos::common synergos::ik syner
 target_link_libraries(synergos-bench PRIVATE synergos::collision synergos::robot synergos::scene)
 target_link_libraries(synergos-bench PRIVATE synergos::mapping)
 target_link_libraries(synergos-bench PRIVATE synergos::planning)
+# bench_hd drives OMPL directly (the planar arm of Fig 4.8).
+target_include_directories(synergos-bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(synergos-bench PRIVATE ${OMPL_LIBRARIES})

@@ -1,1 +1,9 @@
 synergos_test(NAME planning_test SOURCES planning_test.cc DEPS synergos::planning synergos::scene Threads::Threads)
+# HD-RRT* (Section 4.3): drives OMPL directly (planar arm), so it adds OMPL's headers and libraries.
+synergos_test(NAME hd_rrtstar_test SOURCES hd_rrtstar_test.cc
+  DEPS synergos::planning synergos::scene ${OMPL_LIBRARIES} Threads::Threads)
+target_include_directories(hd_rrtstar_test SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+# The first-order planners (VF-RRT, FOS-KPIECE, FOS-BKPIECE) drive OMPL directly.
+synergos_test(NAME fos_planners_test SOURCES fos_planners_test.cc
+  DEPS synergos::planning synergos::scene ${OMPL_LIBRARIES} Threads::Threads)
+target_include_directories(fos_planners_test SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
