@@ -9,12 +9,14 @@ add_executable(synergos-bench
   bench_fos.cc
   bench_synergy_tree.cc
   bench_synergy_math.cc
+  bench_trajectory.cc
 )
 target_include_directories(synergos-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(synergos-bench PRIVATE synergos::common synergos::ik synergos::synergy)
 target_link_libraries(synergos-bench PRIVATE synergos::collision synergos::robot synergos::scene)
 target_link_libraries(synergos-bench PRIVATE synergos::mapping)
 target_link_libraries(synergos-bench PRIVATE synergos::planning)
+target_link_libraries(synergos-bench PRIVATE synergos::trajectory)
 # bench_hd drives OMPL directly (the planar arm of Fig 4.8).
 target_include_directories(synergos-bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(synergos-bench PRIVATE ${OMPL_LIBRARIES})
