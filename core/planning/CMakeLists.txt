@@ -12,8 +12,11 @@ synergos_library(NAME planning
     fos_kpiece.cc
     potential_field.cc
     hd_rrtstar.cc
+    approach_planner.cc
+    hand_arm_planner.cc
+    shortcut.cc
     planner.cc
   PUBLIC_DEPS synergos::collision synergos::synergy synergos::robot synergos::common Eigen3::Eigen
     Threads::Threads
-  PRIVATE_DEPS ${OMPL_LIBRARIES})
+  PRIVATE_DEPS synergos::ik ${OMPL_LIBRARIES})
 target_include_directories(synergos_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})

@@ -19,8 +19,10 @@
 #include "core/common/angles.h"
 #include "core/common/error.h"
 #include "core/common/log.h"
+#include "core/planning/approach_planner.h"
 #include "core/planning/first_order.h"
 #include "core/planning/group_checker.h"
+#include "core/planning/hand_arm_planner.h"
 #include "core/planning/hd_rrtstar.h"
 #include "core/planning/ompl_bridge.h"
 #include "core/planning/zos_rrtconnect.h"
@@ -41,6 +43,7 @@ constexpr int kDeterministicIterations = 20000;
 
 // Stream tags of MixSeed: the query procedure and the instances draw from unrelated sequences.
 constexpr std::uint64_t kQueryStream = 0x5155455259ull;  // "QUERY"
+constexpr std::uint64_t kShortcutStream = 0x53484f5254ull;  // "SHORT"
 
 struct InstanceOutcome {
   InstanceReport report;
@@ -49,10 +52,12 @@ struct InstanceOutcome {
 
 void ValidateRequest(const robot::RobotModel& model, const robot::Group& group, const PlanningRequest& r) {
   const bool zos = r.planner == kZosRrtConnect;
-  if (!zos && r.planner != kRrtConnect && !IsAnytimePlanner(r.planner) && !IsFirstOrderPlanner(r.planner)) {
+  const bool chapter5 = r.planner == kApproach || r.planner == kHandArm;
+  if (!zos && r.planner != kRrtConnect && !IsAnytimePlanner(r.planner) && !IsFirstOrderPlanner(r.planner) &&
+      !chapter5) {
     std::string known;
     for (const char* id : {kZosRrtConnect, kRrtConnect, kHdRrtStar, kRrtStar, kVfRrt, kVfRrtOriginal, kFosKpiece,
-                           kFosBkpiece}) {
+                           kFosBkpiece, kApproach, kHandArm}) {
       known += (known.empty() ? "\"" : ", \"") + std::string(id) + "\"";
     }
     throw InvalidArgument("planner", "expected one of " + known + ", got \"" + r.planner + "\"");
@@ -89,6 +94,14 @@ void ValidateRequest(const robot::RobotModel& model, const robot::Group& group, 
   if (r.goal.empty()) throw InvalidArgument("goal", "expected a goal state, list or sampler");
   ValidateHdRequest(r, n);
   ValidateFirstOrderRequest(r.planner, r.synergy_tree.get(), n);
+  if (r.planner == kApproach) ValidateApproachRequest(model, group, r);
+  if (r.planner == kHandArm) ValidateHandArmRequest(model, group, r);
+  if (r.shortcut.enabled && r.shortcut.attempts < 1) {
+    throw InvalidArgument("shortcut.attempts", "expected >= 1, got " + std::to_string(r.shortcut.attempts));
+  }
+  if (r.shortcut.enabled && r.shortcut.keep_in_box && !r.box) {
+    throw InvalidArgument("shortcut.keep_in_box", "keeping the path in B_k needs a box");
+  }
 }
 
 std::string DescribeContacts(const std::vector<collision::Contact>& contacts) {
@@ -261,7 +274,16 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
     ob::PlannerPtr planner;
     ZosRrtConnect* zos_planner = nullptr;
     HdRrtStar* hd_planner = nullptr;
-    if (anytime) {
+    PlannerCounters* counters = nullptr;  // the chapter 5 planners
+    if (request.planner == kApproach) {
+      auto p = MakeApproachPlanner(request, model, group, si, *map, static_cast<unsigned int>(budget));
+      counters = p.get();
+      planner = p;
+    } else if (request.planner == kHandArm) {
+      auto p = MakeHandArmPlanner(request, model, group, si, *map, *pdef, static_cast<unsigned int>(budget));
+      counters = p.get();
+      planner = p;
+    } else if (anytime) {
       planner = MakeAnytimePlanner(request, world_, si, pdef, *map, in_box ? query.goal_in_box : query.goal,
                                    checker.continuous(), rep.seed, budget, &hd_planner);
     } else if (IsFirstOrderPlanner(request.planner)) {
@@ -283,10 +305,14 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
     std::int64_t evaluations = 0;
     // ZOS counts its own iterations; RRTConnect's budget is its termination condition's
     // evaluations (one per iteration, plus one for the first goal).
-    const auto ptc = TerminationCondition(token, zos || hd_planner != nullptr ? 0 : budget, &evaluations);
+    const auto ptc =
+        TerminationCondition(token, zos || hd_planner != nullptr || counters != nullptr ? 0 : budget, &evaluations);
     const ob::PlannerStatus status = planner->solve(ptc);
     rep.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
-    if (zos_planner != nullptr) {
+    if (counters != nullptr) {
+      rep.iterations = static_cast<std::int64_t>(counters->iterations());
+      rep.tree_nodes = static_cast<std::int64_t>(counters->tree_nodes());
+    } else if (zos_planner != nullptr) {
       rep.iterations = static_cast<std::int64_t>(zos_planner->iterations());
       rep.tree_nodes = static_cast<std::int64_t>(zos_planner->tree_nodes());
     } else if (hd_planner != nullptr) {
@@ -389,9 +415,17 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
   } else {
     path = win.plan;
     path.front() = query.start;
-    path.back() = query.goal;
+    if (request.planner != kHandArm) path.back() = query.goal;  // hand_arm: the goal it reached
+  }
+  if (request.shortcut.enabled) {
+    const PathMetrics before = ComputePathMetrics(model, group, path, request.box.get(), params.motion_resolution_rad);
+    std::mt19937_64 shortcut_rng(MixSeed(result.seed, kShortcutStream));
+    result.shortcut = ShortcutPath(path, query_checker, request.box.get(), request.shortcut, shortcut_rng, &job);
+    result.shortcut.fraction_in_box_before = before.fraction_in_box;
+    result.collision_checks += result.shortcut.collision_checks;
   }
   result.metrics = ComputePathMetrics(model, group, path, request.box.get(), params.motion_resolution_rad);
+  result.shortcut.fraction_in_box_after = request.shortcut.enabled ? result.metrics.fraction_in_box : -1.0;
   return finish(PlanningStatus::kSolved, "");
 }
 

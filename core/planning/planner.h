@@ -15,8 +15,10 @@
 #include "core/planning/cancel.h"
 #include "core/planning/potential_field.h"
 #include "core/planning/query.h"
+#include "core/planning/shortcut.h"
 #include "core/planning/thread_pool.h"
 #include "core/synergy/box.h"
+#include "core/synergy/sector_tree.h"
 #include "core/synergy/synergy_tree.h"
 
 namespace synergos::planning {
@@ -31,6 +33,9 @@ inline constexpr const char* kVfRrt = "vf_rrt";                  ///< VF-RRT wit
 inline constexpr const char* kVfRrtOriginal = "vf_rrt_original";  ///< OMPL's VFRRT (Ko et al. 2014)
 inline constexpr const char* kFosKpiece = "fos_kpiece";          ///< FOS-KPIECE (Section 4.4.2)
 inline constexpr const char* kFosBkpiece = "fos_bkpiece";        ///< FOS-BKPIECE (Algorithms 9-10)
+/// Chapter 5 planners (docs/planning.md, "Chapter 5 planners"), full group space.
+inline constexpr const char* kApproach = "approach";  ///< base + upper body, sector tree (Alg 12)
+inline constexpr const char* kHandArm = "hand_arm";   ///< hand-arm multi-goal (Algorithms 13-14)
 
 /// Tunables of a planning job. Every field: default, unit, valid range.
 struct PlanningParams {
@@ -70,6 +75,35 @@ struct HdRrtStarOptions {
   std::vector<std::string> arm_groups = {"left_arm", "right_arm"};
 };
 
+/// The approach planner (thesis Section 5.1.3, Algorithm 12; approach_planner.h).
+struct ApproachOptions {
+  /// The sector tree of upper-body bases (required); its dimension = the size of upper_body_group.
+  std::shared_ptr<const synergy::SectorTree> sector_tree;
+  /// Table frame in the world: x, y (m), yaw (rad); base positions are looked up in this frame.
+  Eigen::Vector3d table_pose = Eigen::Vector3d::Zero();
+  /// θ: the group whose coordinates the sector tree's bases span (MADAR: yaw + arms, n = 13).
+  /// The planning group holds base_x_joint, base_y_joint (χ) and every θ coordinate.
+  std::string upper_body_group = "upper_body";
+  /// α, β of each leaf's B_k.
+  synergy::SynergyBoxParams box;
+  double base_range = 0.3;        ///< ε_χ, m, > 0
+  double upper_body_range = 0.0;  ///< ε_θ, rad, >= 0; 0 = PlanningParams::range
+};
+
+/// The hand-arm multi-goal planner (thesis Section 5.2.3, Algorithms 13-14; hand_arm_planner.h).
+/// The goal roots are the configurations of PlanningRequest::goal (a finite list, e.g. from
+/// GraspGoalConfigurations); all of them are roots of one planner instance.
+struct HandArmOptions {
+  /// The hand group inside the planning group (boxes span its coordinates).
+  std::string hand_group = "right_hand";
+  /// Pre-grasp B_k (start tree); null = no projection.
+  std::shared_ptr<const synergy::SynergyBox> pregrasp_box;
+  /// Grasp-family B_k, index family - 1; null entries = no projection.
+  std::vector<std::shared_ptr<const synergy::SynergyBox>> family_boxes;
+  /// Family (1..) of each goal configuration, aligned with PlanningRequest::goal.configurations.
+  std::vector<int> goal_families;
+};
+
 struct PlanningRequest {
   /// Planning group, e.g. "arms" (robots/madar/madar.groups.xml).
   std::string group;
@@ -101,6 +135,11 @@ struct PlanningRequest {
   /// The synergy tree (its field and its B_k) followed by kVfRrt, kVfRrtOriginal, kFosKpiece and
   /// kFosBkpiece (required by them, unused by the others); dimension = group size.
   std::shared_ptr<const synergy::SynergyTree> synergy_tree;
+  /// Used by kApproach / kHandArm only.
+  ApproachOptions approach;
+  HandArmOptions hand_arm;
+  /// Optional shortcutting of the solution (shortcut.h); `keep_in_box` uses `box`.
+  ShortcutOptions shortcut;
 };
 
 enum class PlanningStatus {
@@ -149,6 +188,8 @@ struct PlanningResult {
   /// joined by straight, collision-checked motions.
   std::vector<Eigen::VectorXd> path;
   PathMetrics metrics;
+  /// With PlanningRequest::shortcut.enabled: what the shortcutting did (metrics are after it).
+  ShortcutReport shortcut;
   std::uint64_t seed = 0;  ///< the request's seed (drawn when absent)
   int winning_instance = -1;
   std::uint64_t winning_seed = 0;
