@@ -43,38 +43,111 @@ void AllowedCollisions::Allow(const std::string& a, const std::string& b) {
 
 // ---- per-thread state --------------------------------------------------------------------------
 
+// ---- per-thread state --------------------------------------------------------------------------
+
+namespace {
+
+/// A rigid transform as rotation and translation (3x4): products cost 36 multiplications instead of
+/// the 64 of a 4x4 matrix.
+struct Affine {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+};
+
+inline void Mul(const Affine& a, const Affine& b, Affine& out) {
+  out.R.noalias() = a.R * b.R;
+  out.t.noalias() = a.R * b.t;
+  out.t += a.t;
+}
+
+inline Eigen::Vector3d Apply(const Affine& a, const Eigen::Vector3d& p) { return a.R * p + a.t; }
+
+inline Affine FromIsometry(const Eigen::Isometry3d& x) {
+  Affine a;
+  a.R = x.linear();
+  a.t = x.translation();
+  return a;
+}
+
+inline Eigen::Isometry3d ToIsometry(const Affine& a) {
+  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+  x.linear() = a.R;
+  x.translation() = a.t;
+  return x;
+}
+
+}  // namespace
+
 struct CollisionChecker::State {
   struct JointRec {
     int parent = -1;
     int variable = -1;
     robot::JointKind kind = robot::JointKind::kFixed;
-    Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
+    Affine origin;
     Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
-    bool z_axis = false;  ///< axis is +z: the rotation is built without Rodrigues
+    /// The axis is +-x, +-y or +-z (index 0..2, sign): the rotation turns two columns of the
+    /// origin's rotation instead of a matrix product. -1: any other axis (Rodrigues).
+    int axis_index = -1;
+    double axis_sign = 1.0;
   };
 
   const robot::RobotModel* model = nullptr;
   const CollisionWorld::Impl* w = nullptr;
   double margins[3] = {0, 0, 0};
   int nv = 0;
+  int world_frame = 0;  ///< index of the pseudo link "world" (identity pose, never stale)
 
   // Joint of each link (indexed by the child link; root: variable -1, parent -1).
   std::vector<JointRec> link_joint;
   std::vector<int> joint_order_children;  ///< child links in topological order
+  std::vector<int> inner_cluster;         ///< per link: rooted cluster whose inner joint it hangs from
   std::vector<bool> is_prismatic_var;
   std::vector<bool> is_continuous_var;
 
   Eigen::VectorXd q;  ///< the state of the current query
   bool have_state = false;
-  std::vector<Eigen::Isometry3d> link_pose;
+  // Per link (and the world pseudo link): pose, stale flag, version. A version is a value of
+  // `stamp` (64 bits: never wraps); caches derived from a link's frame store the version they saw.
+  std::vector<Affine> pose;
   std::vector<char> stale;
-  std::vector<std::uint32_t> link_version;
-  std::vector<Eigen::Vector3d> body_center;
-  std::vector<std::uint32_t> body_center_version;
-  std::vector<Eigen::Isometry3d> shape_tf;
-  std::vector<std::uint32_t> shape_version;
-  std::vector<Eigen::Vector3d> shape_center;
-  std::vector<std::uint32_t> center_version;
+  std::vector<std::uint64_t> version;
+  std::uint64_t stamp = 1;
+  std::vector<Eigen::Isometry3d> link_iso;  ///< LinkPoses output
+  std::vector<Affine> rel;                  ///< scratch: link poses relative to a cluster root
+
+  // Geometry in the frame that carries it: the carrier link, the root link of a rooted cluster
+  // (cached while the cluster's inner joints keep their values) or the world.
+  std::vector<int> body_frame;
+  std::vector<Eigen::Vector3d> body_local;
+  std::vector<Affine> shape_local;
+  std::vector<Eigen::Vector3d> shape_center_local;
+  std::vector<Eigen::Vector3d> sub_local;
+  std::vector<double> sub_radius;
+  std::vector<Eigen::Vector3d> cluster_local;
+  std::vector<double> cluster_radius;
+  std::vector<char> cluster_stale;  ///< rooted clusters whose inner joints moved
+
+  // Compact copies of the world's per-body data used in the inner loop.
+  std::vector<int> body_cluster;
+  std::vector<double> body_radius;
+  std::vector<int> body_first_shape;
+  std::vector<int> body_num_shapes;
+  // Frames: the links that carry singleton bodies or root a rooted cluster. SetState brings their
+  // poses and the world spheres that hang from them up to date.
+  std::vector<int> frames;
+  std::vector<std::vector<int>> frame_bodies;  ///< per link: singleton bodies it carries
+  std::vector<int> frame_cluster;              ///< per link: rooted cluster it roots, or -1
+
+  // World spheres of bodies, sub-clusters and clusters: current after SetState, except in a
+  // rooted cluster whose inner joints moved (brought up to date when it is refreshed).
+  std::vector<Eigen::Vector3d> body_world;
+  // World-frame caches, valid while the stored version equals the frame's version.
+  std::vector<Affine> shape_world;
+  std::vector<std::uint64_t> shape_seen;
+  std::vector<Eigen::Vector3d> shape_center_world;
+  std::vector<int> shape_cluster;
+  std::vector<Eigen::Vector3d> sub_world;
+  std::vector<Eigen::Vector3d> cluster_world;
 
   fcl::CollisionRequestd creq;
   fcl::CollisionResultd cres;
@@ -86,41 +159,50 @@ struct CollisionChecker::State {
   Eigen::VectorXd delta;
   std::vector<std::pair<int, int>> scratch_pairs;
 
-  // Brings the pose of `l` up to date for `q` (lazily, parents first).
-  const Eigen::Isometry3d& Pose(int l) {
-    if (!stale[l]) return link_pose[l];
-    const JointRec& j = link_joint[l];
-    if (j.parent < 0) {
-      link_pose[l] = j.origin;
+  // Transform of joint `j` at value `v`: origin, then the joint's motion.
+  static void JointTf(const JointRec& j, double v, Affine& out) {
+    out = j.origin;
+    if (j.variable < 0) return;
+    if (j.kind == robot::JointKind::kPrismatic) {
+      out.t.noalias() += j.origin.R * (j.axis * v);
+    } else if (j.axis_index >= 0) {
+      // origin * R_k(v): columns i, j of the origin's rotation turn in their plane.
+      const double c = std::cos(v);
+      const double sn = j.axis_sign * std::sin(v);
+      const int ci = (j.axis_index + 1) % 3;
+      const int cj = (j.axis_index + 2) % 3;
+      const Eigen::Vector3d x = out.R.col(ci);
+      const Eigen::Vector3d y = out.R.col(cj);
+      out.R.col(ci) = c * x + sn * y;
+      out.R.col(cj) = c * y - sn * x;
     } else {
-      const Eigen::Isometry3d& parent = Pose(j.parent);
-      if (j.variable < 0) {
-        link_pose[l] = parent * j.origin;
-      } else {
-        const double v = q[j.variable];
-        Eigen::Isometry3d& out = link_pose[l];
-        out = parent * j.origin;
-        if (j.kind == robot::JointKind::kPrismatic) {
-          out.translation() += out.linear() * (j.axis * v);
-        } else if (j.z_axis) {
-          // (parent * origin) * Rz(v): only the first two columns turn.
-          const double c = std::cos(v);
-          const double sn = std::sin(v);
-          const Eigen::Vector3d x = out.linear().col(0);
-          const Eigen::Vector3d y = out.linear().col(1);
-          out.linear().col(0) = c * x + sn * y;
-          out.linear().col(1) = c * y - sn * x;
-        } else {
-          out.linear() = out.linear() * Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
-        }
-      }
+      out.R = j.origin.R * Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
     }
-    stale[l] = 0;
-    ++link_version[l];
-    return link_pose[l];
   }
 
-  // Marks the links whose pose changes from the previous state to `state`.
+  // Pose of link `l` for `q`, brought up to date lazily (parents first).
+  const Affine& Pose(int l) {
+    if (!stale[l]) return pose[l];
+    return ComputePose(l);
+  }
+
+  const Affine& ComputePose(int l) {
+    const JointRec& j = link_joint[l];
+    if (j.parent < 0) {
+      JointTf(j, j.variable >= 0 ? q[j.variable] : 0.0, pose[l]);
+    } else {
+      const Affine& parent = Pose(j.parent);
+      Affine local;
+      JointTf(j, j.variable >= 0 ? q[j.variable] : 0.0, local);
+      Mul(parent, local, pose[l]);
+    }
+    stale[l] = 0;
+    version[l] = ++stamp;
+    return pose[l];
+  }
+
+  // Marks the links whose pose changes from the previous state to `state`, and the rooted clusters
+  // whose inner joints moved.
   void SetState(const Eigen::VectorXd& state, const char* field) {
     RequireSize(state.size(), nv, field);
     RequireFinite(state, field);
@@ -128,52 +210,200 @@ struct CollisionChecker::State {
       q = state;
       have_state = true;
       std::fill(stale.begin(), stale.end(), 1);
+      stale[world_frame] = 0;
+      std::fill(cluster_stale.begin(), cluster_stale.end(), 0);
+      for (std::size_t c = 0; c < w->clusters.size(); ++c) {
+        if (w->clusters[c].root_link >= 0) cluster_stale[c] = 1;
+      }
+      UpdateFrames();
       return;
     }
     for (int child : joint_order_children) {
       const JointRec& j = link_joint[child];
       char s = stale[child];
       if (j.parent >= 0) s |= stale[j.parent];
-      if (j.variable >= 0 && state[j.variable] != q[j.variable]) s = 1;
+      if (j.variable >= 0 && state[j.variable] != q[j.variable]) {
+        s = 1;
+        if (inner_cluster[child] >= 0) cluster_stale[inner_cluster[child]] = 1;
+      }
       stale[child] = s;
     }
     q = state;
+    UpdateFrames();
+  }
+
+  // Poses of the frames that moved, and the world spheres carried by them.
+  void UpdateFrames() {
+    for (int f : frames) {
+      if (!stale[f]) continue;
+      const Affine& p = ComputePose(f);
+      for (int b : frame_bodies[f]) {
+        body_world[b] = Apply(p, body_local[b]);
+        const int first = body_first_shape[b];
+        for (int s = first; s < first + body_num_shapes[b]; ++s) {
+          shape_center_world[s] = Apply(p, shape_center_local[s]);
+        }
+      }
+      const int c = frame_cluster[f];
+      if (c >= 0 && !cluster_stale[c]) UpdateClusterWorld(c);
+    }
+  }
+
+  void UpdateClusterWorld(int c) {
+    const ClusterRec& cl = w->clusters[c];
+    const Affine& p = pose[cl.root_link];
+    for (int b : cl.members) {
+      body_world[b] = Apply(p, body_local[b]);
+      const int first = body_first_shape[b];
+      for (int s = first; s < first + body_num_shapes[b]; ++s) {
+        shape_center_world[s] = Apply(p, shape_center_local[s]);
+      }
+    }
+    for (int k = cl.first_sub; k < cl.first_sub + cl.num_subs; ++k) sub_world[k] = Apply(p, sub_local[k]);
+    cluster_world[c] = Apply(p, cluster_local[c]);
+  }
+
+  // Recomputes a rooted cluster's geometry in its root frame and its tight spheres.
+  void RefreshCluster(int c) {
+    const ClusterRec& cl = w->clusters[c];
+    const int root = cl.root_link;
+    rel[root] = Affine();
+    for (int l : cl.links) {
+      const JointRec& j = link_joint[l];
+      Affine local;
+      JointTf(j, j.variable >= 0 ? q[j.variable] : 0.0, local);
+      Mul(rel[j.parent], local, rel[l]);
+    }
+    for (int b : cl.members) {
+      const BodyRec& body = w->bodies[b];
+      const Affine& r = rel[body.carrier];
+      body_local[b] = Apply(r, body.center);
+      for (int s = body.first_shape; s < body.first_shape + body.num_shapes; ++s) {
+        const ShapeRec& shape = w->shapes[s];
+        Mul(r, FromIsometry(shape.local), shape_local[s]);
+        shape_center_local[s] = Apply(shape_local[s], shape.sphere_center);
+      }
+    }
+    // Spheres about the mean of the member shapes' centres, enclosing every member shape sphere.
+    auto enclose = [&](const std::vector<int>& bodies, Eigen::Vector3d& center, double& radius) {
+      center.setZero();
+      int n = 0;
+      for (int b : bodies) {
+        const BodyRec& body = w->bodies[b];
+        for (int s = body.first_shape; s < body.first_shape + body.num_shapes; ++s, ++n) {
+          center += shape_center_local[s];
+        }
+      }
+      if (n > 0) center /= static_cast<double>(n);
+      radius = 0.0;
+      for (int b : bodies) {
+        const BodyRec& body = w->bodies[b];
+        for (int s = body.first_shape; s < body.first_shape + body.num_shapes; ++s) {
+          radius = std::max(radius, (shape_center_local[s] - center).norm() + w->shapes[s].sphere_radius);
+        }
+      }
+    };
+    enclose(cl.members, cluster_local[c], cluster_radius[c]);
+    for (int k = cl.first_sub; k < cl.first_sub + cl.num_subs; ++k) {
+      enclose(w->subs[k].members, sub_local[k], sub_radius[k]);
+    }
+    cluster_stale[c] = 0;
+    // Invalidate the world caches derived from the root frame.
+    Pose(root);
+    version[root] = ++stamp;
+    UpdateClusterWorld(c);
+  }
+
+  // Frame of body `b`'s cached local geometry, refreshing its cluster first if needed.
+  int Frame(int b) {
+    const int c = w->bodies[b].cluster;
+    if (cluster_stale[c]) RefreshCluster(c);
+    return body_frame[b];
   }
 
   const Eigen::Vector3d& BodyCenter(int b) {
-    const BodyRec& body = w->bodies[b];
-    if (body.carrier < 0) return body.center;
-    const Eigen::Isometry3d& p = Pose(body.carrier);
-    if (body_center_version[b] != link_version[body.carrier]) {
-      body_center[b] = p * body.center;
-      body_center_version[b] = link_version[body.carrier];
+    const int c = body_cluster[b];
+    if (cluster_stale[c]) RefreshCluster(c);
+    return body_world[b];
+  }
+
+  const Affine& ShapeTf(int s) {
+    const int f = Frame(w->shapes[s].body);
+    const Affine& p = Pose(f);
+    if (shape_seen[s] != version[f]) {
+      Mul(p, shape_local[s], shape_world[s]);
+      shape_seen[s] = version[f];
     }
-    return body_center[b];
+    return shape_world[s];
   }
 
-  Eigen::Vector3d ClusterCenter(int c) {
-    const ClusterRec& cl = w->clusters[c];
-    if (cl.root_link >= 0) return Pose(cl.root_link).translation();
-    return BodyCenter(cl.body);
+  // World centre of a shape's bounding sphere.
+  const Eigen::Vector3d& ShapeCenter(int s) {
+    const int c = shape_cluster[s];
+    if (cluster_stale[c]) RefreshCluster(c);
+    return shape_center_world[s];
   }
 
-  const Eigen::Isometry3d& ShapeTf(int s) {
-    const ShapeRec& shape = w->shapes[s];
-    const int carrier = w->bodies[shape.body].carrier;
-    if (carrier < 0) return shape.local;
-    const Eigen::Isometry3d& p = Pose(carrier);
-    if (shape_version[s] != link_version[carrier]) {
-      shape_tf[s] = p * shape.local;
-      shape_version[s] = link_version[carrier];
+  // World sphere of a sub-cluster (a singleton's: its body's sphere).
+  const Eigen::Vector3d& SubCenter(int k, double& radius) {
+    const SubRec& sub = w->subs[k];
+    if (sub.body >= 0) {
+      radius = body_radius[sub.body];
+      return BodyCenter(sub.body);
     }
-    return shape_tf[s];
+    if (cluster_stale[sub.cluster]) RefreshCluster(sub.cluster);
+    radius = sub_radius[k];
+    return sub_world[k];
   }
 
-  static void Segment(const Eigen::Isometry3d& tf, double half, Eigen::Vector3d& p,
-                      Eigen::Vector3d& e) {
-    const Eigen::Vector3d axis = tf.linear().col(2) * half;
-    p = tf.translation() - axis;
-    e = tf.translation() + axis;
+  // World centre of a rooted cluster's tight sphere (radius cluster_radius[c]).
+  const Eigen::Vector3d& ClusterCenter(int c) {
+    if (cluster_stale[c]) RefreshCluster(c);
+    return cluster_world[c];
+  }
+
+  // Shapes of `body` (bits of `mask`, bit k = its k-th shape) that may lie within `r` of the point
+  // `c`: shape sphere against the ball, and for a box the box itself against the ball.
+  std::uint64_t NearMask(int body, std::uint64_t mask, const Eigen::Vector3d& c, double r) {
+    const int first = body_first_shape[body];
+    std::uint64_t out = 0;
+    for (std::uint64_t m = mask; m != 0; m &= m - 1) {
+      const int k = __builtin_ctzll(m);
+      const int s = first + k;
+      const ShapeRec& shape = w->shapes[s];
+      const double rr = shape.sphere_radius + r;
+      if ((ShapeCenter(s) - c).squaredNorm() >= rr * rr) continue;
+      if (shape.kind == ShapeKind::kBox) {
+        const Affine& tf = ShapeTf(s);
+        const Eigen::Vector3d local = tf.R.transpose() * (c - tf.t);
+        const Eigen::Vector3d excess = (local.cwiseAbs() - shape.half_extents).cwiseMax(0.0);
+        if (excess.squaredNorm() >= r * r) continue;
+      }
+      out |= std::uint64_t{1} << k;
+    }
+    return out;
+  }
+
+  // Whether the spheres of the rooted clusters a != b overlap once padded by `pad`. While a
+  // cluster's inner joints moved since its cache was made, the reach bounds about the roots' origins
+  // (valid in every configuration) reject first, without refreshing the caches.
+  bool ClustersMayTouch(int a, int b, double pad) {
+    const ClusterRec& ca = w->clusters[a];
+    const ClusterRec& cb = w->clusters[b];
+    if (cluster_stale[a] || cluster_stale[b]) {
+      const double r = ca.radius + cb.radius + pad;
+      if ((Pose(ca.root_link).t - Pose(cb.root_link).t).squaredNorm() >= r * r) return false;
+    }
+    const Eigen::Vector3d& wa = ClusterCenter(a);
+    const Eigen::Vector3d& wb = ClusterCenter(b);
+    const double r = cluster_radius[a] + cluster_radius[b] + pad;
+    return (wa - wb).squaredNorm() < r * r;
+  }
+
+  static void Segment(const Affine& tf, double half, Eigen::Vector3d& p, Eigen::Vector3d& e) {
+    const Eigen::Vector3d axis = tf.R.col(2) * half;
+    p = tf.t - axis;
+    e = tf.t + axis;
   }
 
   // FCL geometry variant of a shape under `margin`: exact, or grown by half or all of the margin.
@@ -190,19 +420,29 @@ struct CollisionChecker::State {
     return cres.isCollision();
   }
 
+  bool FclCollide(const ShapeRec& a, const Affine& ta, int va, const ShapeRec& b, const Affine& tb,
+                  int vb) {
+    return FclCollide(a, ToIsometry(ta), va, b, ToIsometry(tb), vb);
+  }
+
+  double FclDistance(const ShapeRec& a, const Affine& ta, const ShapeRec& b, const Affine& tb) {
+    dres.clear();
+    return fcl::distance(a.geometry[kExact].get(), ToIsometry(ta), b.geometry[kExact].get(),
+                         ToIsometry(tb), dreq, dres);
+  }
+
   // Segment of a round shape (sphere or capsule) expressed in the frame `frame`: start p, direction d.
-  static void SegmentIn(const Eigen::Isometry3d& frame, const Eigen::Isometry3d& tf, double half,
-                        Eigen::Vector3d& p, Eigen::Vector3d& d) {
-    const Eigen::Matrix3d rt = frame.linear().transpose();
-    const Eigen::Vector3d axis = tf.linear().col(2) * half;
-    p = rt * (tf.translation() - axis - frame.translation());
-    d = rt * (2.0 * axis);
+  static void SegmentIn(const Affine& frame, const Affine& tf, double half, Eigen::Vector3d& p,
+                        Eigen::Vector3d& d) {
+    const Eigen::Vector3d axis = tf.R.col(2) * half;
+    p.noalias() = frame.R.transpose() * (tf.t - axis - frame.t);
+    d.noalias() = frame.R.transpose() * (2.0 * axis);
   }
 
   // Round shape a (sphere/capsule) against any shape b under margin m: the round side grows by the
   // whole margin, b stays exact. Exact for every b (the offset of a capsule is a capsule).
-  bool RoundCollides(const ShapeRec& a, const Eigen::Isometry3d& ta, const ShapeRec& b,
-                     const Eigen::Isometry3d& tb, Margin margin, double m) {
+  bool RoundCollides(const ShapeRec& a, const Affine& ta, const ShapeRec& b, const Affine& tb,
+                     Margin margin, double m) {
     const double r = a.radius + m;
     switch (b.kind) {
       case ShapeKind::kSphere:
@@ -239,7 +479,7 @@ struct CollisionChecker::State {
             return true;
           }
         }
-        return SegmentCylinderDistance(p, d, b.radius, h, r) < r;
+        return SegmentCylinderDistance(p, d, b.radius, h, r, r) < r;
       }
       default:
         return FclCollide(a, ta, Variant(margin, true), b, tb, kExact);
@@ -253,8 +493,8 @@ struct CollisionChecker::State {
     const ShapeRec& a = w->shapes[i];
     const ShapeRec& b = w->shapes[j];
     const double m = margins[static_cast<int>(margin)];
-    const Eigen::Isometry3d& ta = ShapeTf(i);
-    const Eigen::Isometry3d& tb = ShapeTf(j);
+    const Affine& ta = ShapeTf(i);
+    const Affine& tb = ShapeTf(j);
     if (a.round) return RoundCollides(a, ta, b, tb, margin, m);
     if (b.round) return RoundCollides(b, tb, a, ta, margin, m);
     if (a.inflatable && b.inflatable) {
@@ -262,8 +502,8 @@ struct CollisionChecker::State {
       const bool box_a = a.kind == ShapeKind::kBox;
       const bool box_b = b.kind == ShapeKind::kBox;
       if (box_a && box_b) {  // exact in closed form
-        const Eigen::Matrix3d rot = ta.linear().transpose() * tb.linear();
-        const Eigen::Vector3d t = ta.linear().transpose() * (tb.translation() - ta.translation());
+        const Eigen::Matrix3d rot = ta.R.transpose() * tb.R;
+        const Eigen::Vector3d t = ta.R.transpose() * (tb.t - ta.t);
         if (m == 0.0) return BoxesIntersect(a.half_extents, b.half_extents, rot, t);
         return BoxesCloserThan(a.half_extents, b.half_extents, rot, t, m);
       }
@@ -275,8 +515,13 @@ struct CollisionChecker::State {
         Eigen::Vector3d p, d;
         SegmentIn(box_a ? ta : tb, box_a ? tb : ta, cyl.half_length + g, p, d);
         const double rr = cyl.radius + g;
-        if (SegmentBoxDistanceSquared(p, d, box.half_extents + Eigen::Vector3d::Constant(g)) >=
-            rr * rr) {
+        const Eigen::Vector3d grown = box.half_extents + Eigen::Vector3d::Constant(g);
+        if (SegmentBoxDistanceSquared(p, d, grown) >= rr * rr) return false;
+        // Separating axes of the grown shapes: a rejection that spares most FCL calls.
+        const Affine& tbox = box_a ? ta : tb;
+        const Affine& tcyl = box_a ? tb : ta;
+        if (BoxCylinderSeparated(grown, tbox.R, tbox.t, tcyl.R.col(2), cyl.radius + g,
+                                 cyl.half_length + g, tcyl.t)) {
           return false;
         }
       } else {
@@ -285,6 +530,10 @@ struct CollisionChecker::State {
         Segment(tb, b.half_length + g, pb, eb);
         const double rr = a.radius + b.radius + 2.0 * g;
         if (SegmentSegmentDistanceSquared(pa, ea, pb, eb) >= rr * rr) return false;
+        if (CylindersSeparated(ta.R.col(2), a.radius + g, a.half_length + g, ta.t, tb.R.col(2),
+                               b.radius + g, b.half_length + g, tb.t)) {
+          return false;
+        }
       }
       const int v = Variant(margin, false);
       return FclCollide(a, ta, v, b, tb, v);
@@ -293,8 +542,7 @@ struct CollisionChecker::State {
     if (b.inflatable) return FclCollide(a, ta, kExact, b, tb, Variant(margin, true));
     if (m > 0) {
       // Neither side can be inflated (mesh/octree against mesh/octree): distance threshold.
-      dres.clear();
-      return fcl::distance(a.geometry[kExact].get(), ta, b.geometry[kExact].get(), tb, dreq, dres) < m;
+      return FclDistance(a, ta, b, tb) < m;
     }
     return FclCollide(a, ta, kExact, b, tb, kExact);
   }
@@ -325,8 +573,8 @@ struct CollisionChecker::State {
   double ShapeDistance(int i, int j) {
     const ShapeRec* a = &w->shapes[i];
     const ShapeRec* b = &w->shapes[j];
-    const Eigen::Isometry3d* ta = &ShapeTf(i);
-    const Eigen::Isometry3d* tb = &ShapeTf(j);
+    const Affine* ta = &ShapeTf(i);
+    const Affine* tb = &ShapeTf(j);
     if (!a->round && b->round) {
       std::swap(a, b);
       std::swap(ta, tb);
@@ -348,41 +596,39 @@ struct CollisionChecker::State {
         return std::max(0.0, d0 - a->radius);
       }
     }
-    dres.clear();
-    const double d = fcl::distance(a->geometry[kExact].get(), *ta, b->geometry[kExact].get(), *tb,
-                                   dreq, dres);
-    return std::max(0.0, d);
+    return std::max(0.0, FclDistance(*a, *ta, *b, *tb));
   }
 
-  // World centre of a shape's bounding sphere, cached against the carrier's pose version.
-  const Eigen::Vector3d& ShapeCenter(int s) {
-    const ShapeRec& shape = w->shapes[s];
-    const int carrier = w->bodies[shape.body].carrier;
-    if (carrier < 0) {
-      if (center_version[s] != 0) {
-        shape_center[s] = shape.local * shape.sphere_center;
-        center_version[s] = 0;
-      }
-      return shape_center[s];
-    }
-    const Eigen::Isometry3d& p = Pose(carrier);
-    if (center_version[s] != link_version[carrier]) {
-      shape_center[s] = p * (shape.local * shape.sphere_center);
-      center_version[s] = link_version[carrier];
-    }
-    return shape_center[s];
-  }
-
-  bool BodiesCollide(int a, int b, Margin margin) {
-    const BodyRec& A = w->bodies[a];
-    const BodyRec& B = w->bodies[b];
-    const bool single = A.num_shapes == 1 && B.num_shapes == 1;  // the body spheres said it all
-    const double pad = 2.0 * margins[static_cast<int>(margin)];
-    for (int i = A.first_shape; i < A.first_shape + A.num_shapes; ++i) {
-      for (int j = B.first_shape; j < B.first_shape + B.num_shapes; ++j) {
+  // Shape spheres, then (when a side is a box) the other side's sphere against the box itself,
+  // then the narrow phase. `pad` (2m) covers the reach of every inflated variant.
+  // Only the shapes of `a` in `mask_a` are tested (bit k: its k-th shape).
+  bool BodiesCollide(int a, int b, Margin margin, double pad, std::uint64_t mask_a = ~std::uint64_t{0}) {
+    const int fa = body_first_shape[a];
+    const int fb = body_first_shape[b];
+    const int nb = body_num_shapes[b];
+    const bool single = body_num_shapes[a] == 1 && nb == 1;  // the body spheres said it all
+    for (std::uint64_t m = mask_a & LowBits(body_num_shapes[a]); m != 0; m &= m - 1) {
+      const int i = fa + __builtin_ctzll(m);
+      const ShapeRec& si = w->shapes[i];
+      for (int j = fb; j < fb + nb; ++j) {
+        const ShapeRec& sj = w->shapes[j];
         if (!single) {
-          const double r = w->shapes[i].sphere_radius + w->shapes[j].sphere_radius + pad;
+          const double r = si.sphere_radius + sj.sphere_radius + pad;
           if ((ShapeCenter(i) - ShapeCenter(j)).squaredNorm() >= r * r) continue;
+        }
+        const bool box_i = si.kind == ShapeKind::kBox;
+        const bool box_j = sj.kind == ShapeKind::kBox;
+        if (box_i || box_j) {
+          // The box with the larger sphere against the other shape's sphere: point-box distance.
+          const bool use_i = box_i && (!box_j || si.sphere_radius >= sj.sphere_radius);
+          const int box = use_i ? i : j;
+          const int other = use_i ? j : i;
+          const Affine& tf = ShapeTf(box);
+          const Eigen::Vector3d local = tf.R.transpose() * (ShapeCenter(other) - tf.t);
+          const Eigen::Vector3d excess =
+              (local.cwiseAbs() - w->shapes[box].half_extents).cwiseMax(0.0);
+          const double r = w->shapes[other].sphere_radius + pad;
+          if (excess.squaredNorm() >= r * r) continue;
         }
         if (ShapesCollide(i, j, margin)) return true;
       }
@@ -395,36 +641,94 @@ struct CollisionChecker::State {
     const BodyRec& B = w->bodies[b];
     for (int i = A.first_shape; i < A.first_shape + A.num_shapes; ++i) {
       const int ca = A.carrier;
-      const Eigen::Isometry3d ta = ca < 0 ? w->shapes[i].local : Pose(ca) * w->shapes[i].local;
+      const Eigen::Isometry3d ta =
+          ca < 0 ? w->shapes[i].local : ToIsometry(Pose(ca)) * w->shapes[i].local;
       for (int j = B.first_shape; j < B.first_shape + B.num_shapes; ++j) {
         const int cb = B.carrier;
-        const Eigen::Isometry3d tb = cb < 0 ? w->shapes[j].local : Pose(cb) * w->shapes[j].local;
+        const Eigen::Isometry3d tb =
+            cb < 0 ? w->shapes[j].local : ToIsometry(Pose(cb)) * w->shapes[j].local;
         if (ShapesCollidePlainFcl(i, j, margin, ta, tb)) return true;
       }
     }
     return false;
   }
 
-  // The core loop: cluster spheres, then body spheres, then the narrow phase.
+  static std::uint64_t LowBits(int n) {
+    return n >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1;
+  }
+
+  // The core loop: cluster spheres, sub-cluster spheres, body spheres, then BodiesCollide. A block
+  // between a singleton body and a rooted cluster tests the body's shapes one by one (boxes as
+  // boxes) and carries the mask of those still in reach down to the member pairs.
   template <typename OnHit>
   void Run(const PairSet& set, Margin margin, const AllowedCollisions* allowed, OnHit&& on_hit) {
     // 2m: inflated boxes and cylinders reach up to sqrt(3) * m beyond their exact bounding sphere.
     const double pad = 2.0 * margins[static_cast<int>(margin)];
-    for (const PairSet::ClusterPair& cp : set.cluster_pairs) {
-      if (cp.cluster_a != cp.cluster_b) {
-        const double r = w->clusters[cp.cluster_a].radius + w->clusters[cp.cluster_b].radius + pad;
-        if ((ClusterCenter(cp.cluster_a) - ClusterCenter(cp.cluster_b)).squaredNorm() >= r * r) {
-          continue;
-        }
-      }
-      for (int k = cp.begin; k < cp.end; ++k) {
+    auto pair = [&](int a, int b) {
+      if (allowed != nullptr && allowed->IsAllowed(a, b)) return true;
+      if (BodiesCollide(a, b, margin, pad)) return on_hit(a, b);
+      return true;
+    };
+    for (const PairSet::Block& bl : set.blocks) {
+      if (bl.single) {  // one pair of two singleton clusters: the body spheres are the clusters'
+        const int k = set.subs[bl.sub_begin].begin;
         const int a = set.pairs[k].first;
         const int b = set.pairs[k].second;
-        const double r = w->bodies[a].radius + w->bodies[b].radius + pad;
+        const double r = body_radius[a] + body_radius[b] + pad;
         if ((BodyCenter(a) - BodyCenter(b)).squaredNorm() >= r * r) continue;
-        if (allowed != nullptr && allowed->IsAllowed(a, b)) continue;
-        if (BodiesCollide(a, b, margin)) {
-          if (!on_hit(a, b)) return;
+        if (!pair(a, b)) return;
+        continue;
+      }
+      const ClusterRec& ca = w->clusters[bl.cluster_a];
+      const ClusterRec& cb = w->clusters[bl.cluster_b];
+      if (ca.root_link < 0 || cb.root_link < 0) {
+        const int x = ca.root_link < 0 ? ca.body : cb.body;
+        const int c = ca.root_link < 0 ? bl.cluster_b : bl.cluster_a;
+        const bool x_first = ca.root_link < 0;
+        if (cluster_stale[c]) {
+          const double r = w->clusters[c].radius + body_radius[x] + pad;
+          if ((Pose(w->clusters[c].root_link).t - BodyCenter(x)).squaredNorm() >= r * r) continue;
+        }
+        const Eigen::Vector3d& cc = ClusterCenter(c);
+        const std::uint64_t mask = NearMask(x, LowBits(body_num_shapes[x]), cc, cluster_radius[c] + pad);
+        if (mask == 0) continue;
+        for (int sb = bl.sub_begin; sb < bl.sub_end; ++sb) {
+          const PairSet::SubBlock& sub = set.subs[sb];
+          double rk = 0.0;
+          const Eigen::Vector3d& ck = SubCenter(x_first ? sub.sub_b : sub.sub_a, rk);
+          const std::uint64_t mk = NearMask(x, mask, ck, rk + pad);
+          if (mk == 0) continue;
+          for (int k = sub.begin; k < sub.end; ++k) {
+            const int a = set.pairs[k].first;
+            const int b = set.pairs[k].second;
+            const int other = a == x ? b : a;
+            const std::uint64_t mb = NearMask(x, mk, BodyCenter(other), body_radius[other] + pad);
+            if (mb == 0) continue;
+            if (allowed != nullptr && allowed->IsAllowed(a, b)) continue;
+            if (BodiesCollide(x, other, margin, pad, mb) && !on_hit(a, b)) return;
+          }
+        }
+        continue;
+      }
+      if (bl.cluster_a != bl.cluster_b && !ClustersMayTouch(bl.cluster_a, bl.cluster_b, pad)) {
+        continue;
+      }
+      for (int sb = bl.sub_begin; sb < bl.sub_end; ++sb) {
+        const PairSet::SubBlock& sub = set.subs[sb];
+        if (sub.sub_a != sub.sub_b) {
+          double ra = 0.0;
+          double rb = 0.0;
+          const Eigen::Vector3d& ca = SubCenter(sub.sub_a, ra);
+          const Eigen::Vector3d& cb = SubCenter(sub.sub_b, rb);
+          const double r = ra + rb + pad;
+          if ((ca - cb).squaredNorm() >= r * r) continue;
+        }
+        for (int k = sub.begin; k < sub.end; ++k) {
+          const int a = set.pairs[k].first;
+          const int b = set.pairs[k].second;
+          const double r = body_radius[a] + body_radius[b] + pad;
+          if ((BodyCenter(a) - BodyCenter(b)).squaredNorm() >= r * r) continue;
+          if (!pair(a, b)) return;
         }
       }
     }
@@ -440,16 +744,29 @@ CollisionChecker::CollisionChecker(CollisionWorldPtr world)
   for (int k = 0; k < 3; ++k) s.margins[k] = s.w->margins[k];
   s.nv = s.model->num_variables();
   const int nl = static_cast<int>(s.model->links().size());
-  s.link_joint.assign(nl, State::JointRec{});
+  s.world_frame = nl;
+  s.link_joint.assign(nl + 1, State::JointRec{});
   for (const robot::Joint& j : s.model->joints()) {
     State::JointRec& r = s.link_joint[j.child_link];
     r.parent = j.parent_link;
     r.variable = j.variable;
     r.kind = j.kind;
-    r.origin = j.origin;
+    r.origin = FromIsometry(j.origin);
     r.axis = j.axis.normalized();
-    r.z_axis = (r.axis - Eigen::Vector3d::UnitZ()).norm() < 1e-12;
+    for (int k = 0; k < 3; ++k) {
+      for (const double sign : {1.0, -1.0}) {
+        if ((r.axis - sign * Eigen::Vector3d::Unit(k)).norm() < 1e-12) {
+          r.axis_index = k;
+          r.axis_sign = sign;
+        }
+      }
+    }
     s.joint_order_children.push_back(j.child_link);
+  }
+  s.inner_cluster.assign(nl + 1, -1);
+  const auto& clusters = s.w->clusters;
+  for (std::size_t c = 0; c < clusters.size(); ++c) {
+    for (int l : clusters[c].links) s.inner_cluster[l] = static_cast<int>(c);
   }
   s.is_prismatic_var.assign(s.nv, false);
   s.is_continuous_var.assign(s.nv, false);
@@ -458,16 +775,83 @@ CollisionChecker::CollisionChecker(CollisionWorldPtr world)
     s.is_continuous_var[v] = var.topology == robot::Topology::kContinuous;
     s.is_prismatic_var[v] = s.model->joints()[var.joint].kind == robot::JointKind::kPrismatic;
   }
-  s.link_pose.assign(nl, Eigen::Isometry3d::Identity());
-  s.stale.assign(nl, 1);
-  s.link_version.assign(nl, 0);
+  s.pose.assign(nl + 1, Affine());
+  s.stale.assign(nl + 1, 1);
+  s.stale[nl] = 0;
+  s.version.assign(nl + 1, 1);
+  s.link_iso.assign(nl, Eigen::Isometry3d::Identity());
+  s.rel.assign(nl, Affine());
   const int nb = world_->num_bodies();
-  s.body_center.assign(nb, Eigen::Vector3d::Zero());
-  s.body_center_version.assign(nb, std::numeric_limits<std::uint32_t>::max());
-  s.shape_tf.assign(s.w->shapes.size(), Eigen::Isometry3d::Identity());
-  s.shape_version.assign(s.w->shapes.size(), std::numeric_limits<std::uint32_t>::max());
-  s.shape_center.assign(s.w->shapes.size(), Eigen::Vector3d::Zero());
-  s.center_version.assign(s.w->shapes.size(), std::numeric_limits<std::uint32_t>::max());
+  const std::size_t ns = s.w->shapes.size();
+  s.body_frame.assign(nb, nl);
+  s.body_local.assign(nb, Eigen::Vector3d::Zero());
+  s.shape_local.assign(ns, Affine());
+  s.shape_center_local.assign(ns, Eigen::Vector3d::Zero());
+  for (int b = 0; b < nb; ++b) {
+    const BodyRec& body = s.w->bodies[b];
+    const ClusterRec& cl = clusters[body.cluster];
+    // Rooted members get their local geometry when the cluster is first refreshed.
+    if (cl.root_link >= 0) {
+      s.body_frame[b] = cl.root_link;
+      continue;
+    }
+    s.body_frame[b] = body.carrier >= 0 ? body.carrier : nl;
+    s.body_local[b] = body.center;
+    for (int i = body.first_shape; i < body.first_shape + body.num_shapes; ++i) {
+      s.shape_local[i] = FromIsometry(s.w->shapes[i].local);
+      s.shape_center_local[i] = Apply(s.shape_local[i], s.w->shapes[i].sphere_center);
+    }
+  }
+  const std::size_t nsub = s.w->subs.size();
+  const std::size_t nc = clusters.size();
+  s.sub_local.assign(nsub, Eigen::Vector3d::Zero());
+  s.sub_radius.assign(nsub, 0.0);
+  s.cluster_local.assign(nc, Eigen::Vector3d::Zero());
+  s.cluster_radius.assign(nc, 0.0);
+  s.cluster_stale.assign(nc, 0);
+  // Version 0 is never a frame's version: every world cache starts invalid.
+  s.body_world.assign(nb, Eigen::Vector3d::Zero());
+  s.shape_world.assign(ns, Affine());
+  s.shape_seen.assign(ns, 0);
+  s.shape_center_world.assign(ns, Eigen::Vector3d::Zero());
+  s.shape_cluster.assign(ns, 0);
+  s.sub_world.assign(nsub, Eigen::Vector3d::Zero());
+  s.cluster_world.assign(nc, Eigen::Vector3d::Zero());
+  s.body_cluster.assign(nb, 0);
+  s.body_radius.assign(nb, 0.0);
+  s.body_first_shape.assign(nb, 0);
+  s.body_num_shapes.assign(nb, 0);
+  s.frame_bodies.assign(nl + 1, {});
+  s.frame_cluster.assign(nl + 1, -1);
+  std::vector<char> is_frame(nl, 0);
+  for (int b = 0; b < nb; ++b) {
+    const BodyRec& body = s.w->bodies[b];
+    s.body_cluster[b] = body.cluster;
+    s.body_radius[b] = body.radius;
+    s.body_first_shape[b] = body.first_shape;
+    s.body_num_shapes[b] = body.num_shapes;
+    const int f = s.body_frame[b];
+    for (int i = body.first_shape; i < body.first_shape + body.num_shapes; ++i) {
+      s.shape_cluster[i] = body.cluster;
+    }
+    if (f == nl) {
+      s.body_world[b] = body.center;  // scene objects: world frame, fixed
+      for (int i = body.first_shape; i < body.first_shape + body.num_shapes; ++i) {
+        s.shape_center_world[i] = s.shape_center_local[i];
+      }
+    } else if (clusters[body.cluster].root_link < 0) {
+      s.frame_bodies[f].push_back(b);
+      is_frame[f] = 1;
+    }
+  }
+  for (std::size_t c = 0; c < nc; ++c) {
+    if (clusters[c].root_link < 0) continue;
+    s.frame_cluster[clusters[c].root_link] = static_cast<int>(c);
+    is_frame[clusters[c].root_link] = 1;
+  }
+  for (int l = 0; l < nl; ++l) {
+    if (is_frame[l]) s.frames.push_back(l);
+  }
   s.creq.num_max_contacts = 1;
   s.creq.enable_contact = false;
   s.q = Eigen::VectorXd::Zero(s.nv);
@@ -630,9 +1014,10 @@ MotionResult CollisionChecker::CheckMotion(const Eigen::VectorXd& from, const Ei
 }
 
 const std::vector<Eigen::Isometry3d>& CollisionChecker::LinkPoses(const Eigen::VectorXd& state) {
-  s_->SetState(state, "state");
-  for (std::size_t l = 0; l < s_->link_pose.size(); ++l) s_->Pose(static_cast<int>(l));
-  return s_->link_pose;
+  State& s = *s_;
+  s.SetState(state, "state");
+  for (std::size_t l = 0; l < s.link_iso.size(); ++l) s.link_iso[l] = ToIsometry(s.Pose(static_cast<int>(l)));
+  return s.link_iso;
 }
 
 }  // namespace synergos::collision

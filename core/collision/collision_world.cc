@@ -88,22 +88,33 @@ bool Intersects(const std::vector<std::uint64_t>& a, const std::vector<std::uint
 
 PairSetPtr CollisionWorld::Impl::MakePairSet(std::vector<std::pair<int, int>> pairs) const {
   auto set = std::make_shared<PairSet>();
+  // Sub-cluster indices grow with the cluster index, so ordering by sub-cluster pair also orders
+  // by cluster pair.
   auto key = [&](const std::pair<int, int>& p) {
-    int ca = bodies[p.first].cluster;
-    int cb = bodies[p.second].cluster;
-    if (ca > cb) std::swap(ca, cb);
-    return std::make_pair(ca, cb);
+    int sa = bodies[p.first].sub;
+    int sb = bodies[p.second].sub;
+    if (sa > sb) std::swap(sa, sb);
+    return std::make_pair(sa, sb);
   };
   std::stable_sort(pairs.begin(), pairs.end(),
                    [&](const auto& x, const auto& y) { return key(x) < key(y); });
   set->pairs = std::move(pairs);
   for (int i = 0; i < static_cast<int>(set->pairs.size()); ++i) {
     const auto k = key(set->pairs[i]);
-    if (set->cluster_pairs.empty() || set->cluster_pairs.back().cluster_a != k.first ||
-        set->cluster_pairs.back().cluster_b != k.second) {
-      set->cluster_pairs.push_back(PairSet::ClusterPair{k.first, k.second, i, i + 1});
+    const int ca = subs[k.first].cluster;
+    const int cb = subs[k.second].cluster;
+    if (set->blocks.empty() || set->blocks.back().cluster_a != ca ||
+        set->blocks.back().cluster_b != cb) {
+      const bool single = clusters[ca].root_link < 0 && clusters[cb].root_link < 0;
+      const int sub = static_cast<int>(set->subs.size());
+      set->blocks.push_back(PairSet::Block{ca, cb, single, sub, sub});
+    }
+    if (set->subs.empty() || set->subs.back().sub_a != k.first ||
+        set->subs.back().sub_b != k.second || set->blocks.back().sub_end == set->blocks.back().sub_begin) {
+      set->subs.push_back(PairSet::SubBlock{k.first, k.second, i, i + 1});
+      set->blocks.back().sub_end = static_cast<int>(set->subs.size());
     } else {
-      set->cluster_pairs.back().end = i + 1;
+      set->subs.back().end = i + 1;
     }
   }
   return set;
@@ -363,14 +374,59 @@ std::shared_ptr<const CollisionWorld> CollisionWorld::Build(robot::RobotModelPtr
     }
     if (root < 0) {
       body.cluster = static_cast<int>(w.clusters.size());
-      w.clusters.push_back(ClusterRec{-1, b, body.radius});
+      ClusterRec c;
+      c.body = b;
+      c.radius = body.radius;
+      w.clusters.push_back(std::move(c));
     } else {
       if (link_cluster[root] < 0) {
         link_cluster[root] = static_cast<int>(w.clusters.size());
-        w.clusters.push_back(ClusterRec{root, -1, reach[root]});
+        ClusterRec c;
+        c.root_link = root;
+        c.radius = reach[root];
+        w.clusters.push_back(std::move(c));
       }
       body.cluster = link_cluster[root];
+      w.clusters[body.cluster].members.push_back(b);
     }
+  }
+  // Sub-clusters, numbered in cluster order: a singleton's body; in a rooted cluster the bodies on
+  // the root link, and the bodies below each child of the root.
+  for (int c = 0; c < static_cast<int>(w.clusters.size()); ++c) {
+    ClusterRec& cl = w.clusters[c];
+    cl.first_sub = static_cast<int>(w.subs.size());
+    if (cl.root_link < 0) {
+      SubRec sub;
+      sub.cluster = c;
+      sub.body = cl.body;
+      w.bodies[cl.body].sub = static_cast<int>(w.subs.size());
+      w.subs.push_back(std::move(sub));
+      cl.num_subs = 1;
+      continue;
+    }
+    std::vector<char> below(num_links, 0);
+    below[cl.root_link] = 1;
+    for (const robot::Joint& j : model.joints()) {  // parents before children
+      if (!below[j.parent_link]) continue;
+      below[j.child_link] = 1;
+      cl.links.push_back(j.child_link);
+      if (j.variable >= 0) cl.inner_variables.push_back(j.variable);
+    }
+    std::map<int, int> sub_of_branch;  // child of the root (or the root itself) -> sub-cluster
+    for (int b : cl.members) {
+      int branch = w.bodies[b].carrier;
+      while (branch != cl.root_link && parent_link[branch] != cl.root_link) branch = parent_link[branch];
+      auto it = sub_of_branch.find(branch);
+      if (it == sub_of_branch.end()) {
+        it = sub_of_branch.emplace(branch, static_cast<int>(w.subs.size())).first;
+        SubRec sub;
+        sub.cluster = c;
+        w.subs.push_back(std::move(sub));
+      }
+      w.subs[it->second].members.push_back(b);
+      w.bodies[b].sub = it->second;
+    }
+    cl.num_subs = static_cast<int>(w.subs.size()) - cl.first_sub;
   }
 
   // Candidate pairs.

@@ -78,18 +78,22 @@ inline double SegmentBoxDistanceSquared(const Eigen::Vector3d& p, const Eigen::V
 
 /// Distance from point `x` to the solid cylinder of radius `r` and half height `h` about z.
 inline double PointCylinderDistance(const Eigen::Vector3d& x, double r, double h) {
-  const double radial = std::max(0.0, std::hypot(x.x(), x.y()) - r);
+  const double radial = std::max(0.0, std::sqrt(x.x() * x.x() + x.y() * x.y()) - r);
   const double axial = std::max(0.0, std::abs(x.z()) - h);
-  return std::hypot(radial, axial);
+  return std::sqrt(radial * radial + axial * axial);
 }
 
 /// Distance from the segment [p, p + d] to the solid cylinder (radius r, half height h, axis z).
 /// The point distance is convex along the segment; a golden-section search brackets its minimum
 /// to 1e-12 of the segment, so the value is within 1e-12 * |d| of the exact distance (the distance
-/// is 1-Lipschitz in the point). Stops early once a value below `stop_below` is seen.
+/// is 1-Lipschitz in the point). Stops early once a value below `stop_below` is seen, and once the
+/// minimum is known to be at least `stop_above` (then returns a value >= stop_above): on the
+/// bracket [lo, hi] the distance is at least min(f1, f2) - |d| (hi - lo).
 inline double SegmentCylinderDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& d, double r,
-                                      double h, double stop_below = 0.0) {
+                                      double h, double stop_below = 0.0,
+                                      double stop_above = std::numeric_limits<double>::infinity()) {
   auto f = [&](double t) { return PointCylinderDistance(p + t * d, r, h); };
+  const double len = d.norm();
   constexpr double kInvPhi = 0.6180339887498949;
   double lo = 0.0;
   double hi = 1.0;
@@ -102,6 +106,8 @@ inline double SegmentCylinderDistance(const Eigen::Vector3d& p, const Eigen::Vec
   while (hi - lo > 1e-12) {
     best = std::min(best, std::min(f1, f2));
     if (best < stop_below) return best;
+    // Outside [lo, hi] the values seen bound the minimum (convexity); inside, Lipschitz.
+    if (std::min(f1, f2) - len * (hi - lo) >= stop_above && best >= stop_above) return best;
     if (f1 <= f2) {
       hi = x2;
       x2 = x1;
@@ -180,6 +186,63 @@ inline bool BoxesCloserThan(const Eigen::Vector3d& ha, const Eigen::Vector3d& hb
   if (edges_within(hb, rot, t, ha)) return true;
   const Eigen::Matrix3d rot_inv = rot.transpose();
   return edges_within(ha, rot_inv, -(rot_inv * t), hb);
+}
+
+/// Half width of a solid cylinder (unit axis `a`, radius r, half height h) along the unit direction n.
+inline double CylinderSupport(const Eigen::Vector3d& n, const Eigen::Vector3d& a, double r, double h) {
+  const double c = std::abs(n.dot(a));
+  return h * c + r * std::sqrt(std::max(0.0, 1.0 - c * c));
+}
+
+/// True when a separating axis proves that a solid box (half extents `hb`, rotation `rb`, centre
+/// `cb`) and a solid cylinder (unit axis `a`, radius r, half height h, centre `cc`) are disjoint:
+/// the box's face normals, the cylinder's axis, the axis crossed with each box edge and the line
+/// of the centres. A rejection only (an undecided pair may still be apart).
+inline bool BoxCylinderSeparated(const Eigen::Vector3d& hb, const Eigen::Matrix3d& rb,
+                                 const Eigen::Vector3d& cb, const Eigen::Vector3d& a, double r,
+                                 double h, const Eigen::Vector3d& cc) {
+  const Eigen::Vector3d t = cc - cb;
+  auto separated = [&](const Eigen::Vector3d& n) {  // n unit
+    const double box = hb.x() * std::abs(n.dot(rb.col(0))) + hb.y() * std::abs(n.dot(rb.col(1))) +
+                       hb.z() * std::abs(n.dot(rb.col(2)));
+    return std::abs(n.dot(t)) > box + CylinderSupport(n, a, r, h);
+  };
+  for (int i = 0; i < 3; ++i) {
+    if (separated(rb.col(i))) return true;
+  }
+  if (separated(a)) return true;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d n = a.cross(rb.col(i));
+    const double len = n.norm();
+    if (len > 1e-9 && separated(n / len)) return true;
+  }
+  const double tl = t.norm();
+  return tl > 1e-12 && separated(t / tl);
+}
+
+/// True when a separating axis proves two solid cylinders (unit axes a1, a2, radii r1, r2, half
+/// heights h1, h2, centres c1, c2) disjoint: each axis, their cross product, the line of the
+/// centres and the centre line's components perpendicular to each axis. A rejection only.
+inline bool CylindersSeparated(const Eigen::Vector3d& a1, double r1, double h1, const Eigen::Vector3d& c1,
+                               const Eigen::Vector3d& a2, double r2, double h2,
+                               const Eigen::Vector3d& c2) {
+  const Eigen::Vector3d t = c2 - c1;
+  auto separated = [&](const Eigen::Vector3d& n) {  // n unit
+    return std::abs(n.dot(t)) > CylinderSupport(n, a1, r1, h1) + CylinderSupport(n, a2, r2, h2);
+  };
+  if (separated(a1) || separated(a2)) return true;
+  const Eigen::Vector3d n = a1.cross(a2);
+  const double len = n.norm();
+  if (len > 1e-9 && separated(n / len)) return true;
+  const double tl = t.norm();
+  if (tl <= 1e-12) return false;
+  if (separated(t / tl)) return true;
+  for (const Eigen::Vector3d* a : {&a1, &a2}) {
+    const Eigen::Vector3d p = t - a->dot(t) * *a;
+    const double pl = p.norm();
+    if (pl > 1e-9 && separated(p / pl)) return true;
+  }
+  return false;
 }
 
 }  // namespace synergos::collision

@@ -55,15 +55,32 @@ struct BodyRec {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< bounding sphere, carrier frame
   double radius = 0.0;                               ///< bounding sphere radius (all margins excluded)
   int cluster = -1;
+  int sub = -1;  ///< sub-cluster (index into CollisionWorld::Impl::subs)
 };
 
 /// A group of bodies under one bounding sphere, tested before the bodies' own spheres. A rooted
-/// cluster is the subtree of `root_link` (centre: that link's origin, radius: a reach bound valid
-/// for every configuration); a singleton cluster is one body's sphere.
+/// cluster is the subtree of `root_link`: its bodies are rigid in the root link's frame as long as
+/// the joints inside the subtree keep their values, so the checker caches their geometry in that
+/// frame together with tight spheres of the cluster and of its sub-clusters (refreshed when an
+/// inner joint moves). `radius` is a reach bound about the root link's origin valid for every
+/// configuration, used while that cache is stale. A singleton cluster is one body's sphere.
 struct ClusterRec {
   int root_link = -1;
   int body = -1;
   double radius = 0.0;
+  std::vector<int> members;         ///< rooted: bodies carried by the subtree
+  std::vector<int> links;           ///< rooted: links strictly below the root, parents first
+  std::vector<int> inner_variables; ///< rooted: variables of the joints below the root
+  int first_sub = 0;                ///< sub-clusters [first_sub, first_sub + num_subs)
+  int num_subs = 0;
+};
+
+/// One level below a cluster: a singleton cluster's body, or in a rooted cluster the root link's
+/// own bodies or the subtree of one child of the root (one finger of a hand).
+struct SubRec {
+  int cluster = -1;
+  int body = -1;              ///< singleton: the body (its sphere is the body's sphere)
+  std::vector<int> members;   ///< rooted: the bodies
 };
 
 }  // namespace synergos::collision
@@ -72,20 +89,32 @@ namespace synergos::collision {
 
 class PairSet {
  public:
-  struct ClusterPair {
+  /// The pairs between two clusters (cluster_a <= cluster_b). When both are singletons the block
+  /// holds exactly one body pair and is tested by the body spheres alone.
+  struct Block {
     int cluster_a;
     int cluster_b;
+    bool single;     ///< both clusters are singletons
+    int sub_begin;   ///< into `subs`
+    int sub_end;
+  };
+  /// The pairs of a block between two sub-clusters (sub_a <= sub_b).
+  struct SubBlock {
+    int sub_a;
+    int sub_b;
     int begin;  ///< into `pairs`
     int end;
   };
-  std::vector<ClusterPair> cluster_pairs;
-  std::vector<std::pair<int, int>> pairs;  ///< body pairs, grouped by cluster pair
+  std::vector<Block> blocks;
+  std::vector<SubBlock> subs;
+  std::vector<std::pair<int, int>> pairs;  ///< body pairs, grouped by block and sub-block
 };
 
 struct CollisionWorld::Impl {
   std::vector<BodyRec> bodies;
   std::vector<ShapeRec> shapes;
   std::vector<ClusterRec> clusters;
+  std::vector<SubRec> subs;
   std::vector<int> link_body;  ///< per link, -1 when it has no shapes
   /// Per link, the bitset of variables on its path from the root.
   std::vector<std::vector<std::uint64_t>> path_vars;

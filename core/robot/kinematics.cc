@@ -1,11 +1,33 @@
 #include "core/robot/kinematics.h"
 
+#include <cmath>
+
 #include "core/common/error.h"
 
 namespace synergos::robot {
 
 Kinematics::Kinematics(RobotModelPtr model)
-    : model_(std::move(model)), link_poses_(model_->links().size(), Eigen::Isometry3d::Identity()) {}
+    : model_(std::move(model)), link_poses_(model_->links().size(), Eigen::Isometry3d::Identity()) {
+  for (const Joint& j : model_->joints()) {
+    Step s;
+    s.parent = j.parent_link;
+    s.child = j.child_link;
+    s.variable = j.kind == JointKind::kFixed ? -1 : j.variable;
+    s.prismatic = j.kind == JointKind::kPrismatic;
+    s.rotation = j.origin.linear();
+    s.translation = j.origin.translation();
+    s.axis = j.axis;
+    for (int k = 0; k < 3; ++k) {
+      for (const double sign : {1.0, -1.0}) {
+        if (j.axis == sign * Eigen::Vector3d::Unit(k)) {
+          s.axis_index = k;
+          s.axis_sign = sign;
+        }
+      }
+    }
+    steps_.push_back(s);
+  }
+}
 
 Eigen::Isometry3d Kinematics::JointTransform(const Joint& joint, double value) {
   switch (joint.kind) {
@@ -24,12 +46,36 @@ Eigen::Isometry3d Kinematics::JointTransform(const Joint& joint, double value) {
 }
 
 const std::vector<Eigen::Isometry3d>& Kinematics::ComputeLinkPoses(const Eigen::VectorXd& state) {
-  const auto& joints = model_->joints();
   link_poses_[0].setIdentity();
-  // joints() is sorted parent-first, so one forward pass fills every link.
-  for (const Joint& j : joints) {
-    const double value = j.variable >= 0 ? state[j.variable] : 0.0;
-    link_poses_[j.child_link] = link_poses_[j.parent_link] * JointTransform(j, value);
+  // joints() is sorted parent-first, so one forward pass fills every link. Each step composes
+  // parent * origin * motion as 3x3 rotation and translation (the last row stays 0 0 0 1).
+  for (const Step& s : steps_) {
+    Eigen::Matrix3d r = s.rotation;
+    Eigen::Vector3d t = s.translation;
+    if (s.variable >= 0) {
+      const double v = state[s.variable];
+      if (s.prismatic) {
+        t.noalias() += s.rotation * (s.axis * v);
+      } else if (s.axis_index >= 0) {
+        const double c = std::cos(v);
+        const double sn = s.axis_sign * std::sin(v);
+        const int ci = (s.axis_index + 1) % 3;
+        const int cj = (s.axis_index + 2) % 3;
+        const Eigen::Vector3d x = r.col(ci);
+        const Eigen::Vector3d y = r.col(cj);
+        r.col(ci) = c * x + sn * y;
+        r.col(cj) = c * y - sn * x;
+      } else {
+        r = s.rotation * Eigen::AngleAxisd(v, s.axis).toRotationMatrix();
+      }
+    }
+    const Eigen::Isometry3d& parent = link_poses_[s.parent];
+    Eigen::Isometry3d& child = link_poses_[s.child];
+    const Eigen::Matrix3d pr = parent.linear();
+    const Eigen::Vector3d pt = parent.translation();
+    child.linear().noalias() = pr * r;
+    child.translation().noalias() = pr * t;
+    child.translation() += pt;
   }
   return link_poses_;
 }

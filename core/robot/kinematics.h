@@ -35,7 +35,23 @@ class Kinematics {
  private:
   static Eigen::Isometry3d JointTransform(const Joint& joint, double value);
 
+  /// One joint of ComputeLinkPoses' pass, precomputed: the origin as rotation and translation, and
+  /// for a rotation about +-x, +-y or +-z the axis index and sign (two columns turn instead of a
+  /// matrix product).
+  struct Step {
+    int parent = 0;
+    int child = 0;
+    int variable = -1;
+    bool prismatic = false;
+    int axis_index = -1;  ///< 0..2, or -1 for any other axis
+    double axis_sign = 1.0;
+    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  };
+
   RobotModelPtr model_;
+  std::vector<Step> steps_;
   std::vector<Eigen::Isometry3d> link_poses_;
 };
 

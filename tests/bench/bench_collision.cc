@@ -2,6 +2,8 @@
 // whole body; empty and table scenes), FK time, motion-check time per 1 rad segment, and ratios to
 // baselines measured in the same process: the arms check over one full FK call, and the fast path
 // over plain FCL (every pair, every shape pair, one FCL call each) on the same states.
+// Whole-body figures: uniform random states (mostly colliding, with their collision rate) and
+// collision-free states near the free arms states with every joint moved.
 // Headline states are collision-free arm states (arm joints within 0.6 rad of ready/home, filtered
 // to be free at the planning margin); uniform random arm states are reported with their collision
 // rate.
@@ -78,10 +80,11 @@ int RunCollisionBench(const std::vector<std::string>& args) {
   std::size_t k = 0;
   const double fk = MedianSecondsPerCall([&] { DoNotOptimize(kin.ComputeLinkPoses(body_states[k++ & 4095])[1]); }, calls);
   Metric("fk_compute_link_poses_us", fk * 1e6, "us");
+  Metric("fk_compute_link_poses_ns", fk * 1e9, "ns");
 
   const scene::ScenePtr scenes[2] = {scene::Scene::Empty(), scene::Scene::Load(robots + "/madar/scenes/table.json")};
   const char* names[2] = {"empty", "table"};
-  double arms_empty = 0;
+  double arms_free[2] = {0, 0};
   for (int s = 0; s < 2; ++s) {
     auto world = CollisionWorld::Build(model, scenes[s]);
     CollisionChecker checker(world);
@@ -110,7 +113,7 @@ int RunCollisionBench(const std::vector<std::string>& args) {
         [&] { DoNotOptimize(checker.InCollision(free_states[k++ % nf], arm_pairs, Margin::kPlanning)); }, calls);
     Metric(n + "_arms12_free_checks_per_s", 1.0 / t_arms, "1/s");
     Metric(n + "_arms12_free_check_us", t_arms * 1e6, "us");
-    if (s == 0) arms_empty = t_arms;
+    arms_free[s] = t_arms;
     k = 0;
     const double t_plain = MedianSecondsPerCall(
         [&] { DoNotOptimize(checker.InCollisionPlainFcl(free_states[k++ % nf], arm_pairs, Margin::kPlanning)); },
@@ -129,6 +132,31 @@ int RunCollisionBench(const std::vector<std::string>& args) {
     Metric(n + "_whole_body_random_colliding_fraction", body_hits / 4096.0);
     Metric(n + "_whole_body_checks_per_s", 1.0 / t_body, "1/s");
     Metric(n + "_whole_body_check_us", t_body * 1e6, "us");
+    // Whole body, collision-free: the free arms states with every other joint (base, fingers)
+    // moved by up to 0.05 (rad or m) within its limits, kept when free at zero margin (with the
+    // thumbs at 0 no open hand is free at the planning margin, docs/madar.md). Every joint moves
+    // between calls, so the hands' cached geometry is rebuilt each time.
+    std::vector<Eigen::VectorXd> body_free;
+    {
+      std::mt19937 rng(5);
+      for (const auto& q0 : free_states) {
+        Eigen::VectorXd q = q0;
+        for (int v = 0; v < model->num_variables(); ++v) {
+          if (std::find(arms.variables.begin(), arms.variables.end(), v) != arms.variables.end()) continue;
+          const auto& lim = model->variables()[v].limits;
+          q[v] = std::clamp(q[v] + std::uniform_real_distribution<double>(-0.05, 0.05)(rng), lim.lower, lim.upper);
+        }
+        if (!checker.InCollision(q, all_pairs, Margin::kNone)) body_free.push_back(q);
+      }
+    }
+    Metric(n + "_whole_body_free_fraction_of_samples", static_cast<double>(body_free.size()) / nf);
+    if (!body_free.empty()) {
+      k = 0;
+      const double t_body_free = MedianSecondsPerCall(
+          [&] { DoNotOptimize(checker.InCollision(body_free[k++ % body_free.size()], all_pairs, Margin::kNone)); }, calls);
+      Metric(n + "_whole_body_free_zero_margin_checks_per_s", 1.0 / t_body_free, "1/s");
+      Metric(n + "_whole_body_free_zero_margin_check_us", t_body_free * 1e6, "us");
+    }
 
     // Motion checks: free arms states, segments of 1 rad (max-norm) in a random direction,
     // 0.02 rad resolution (50 states for a free segment).
@@ -155,7 +183,8 @@ int RunCollisionBench(const std::vector<std::string>& args) {
         2000);
     Metric(n + "_motion_1rad_segment_us", t_motion * 1e6, "us");
   }
-  Metric("ratio_arms12_free_check_to_fk", arms_empty / fk);
+  Metric("ratio_arms12_free_check_to_fk", arms_free[0] / fk);
+  Metric("ratio_table_arms12_free_check_to_fk", arms_free[1] / fk);
   return 0;
 }
 

@@ -642,6 +642,54 @@ TEST_F(Madar, FastPathAgreesWithPlainFcl) {
   EXPECT_GT(free_states[1], 100);
 }
 
+// The same agreement for the whole body, where the hands move between queries too (the checker
+// rebuilds each hand's cached geometry): every joint moved near ready/home, and uniform random
+// states, in the empty and the table scene, at zero, validation and planning margin; the arms
+// pairs on top.
+TEST_F(Madar, FastPathAgreesWithPlainFclOnTheWholeBody) {
+  std::mt19937 rng(23);
+  const Eigen::VectorXd centers[2] = {Named("ready"), home_};
+  const auto& arms_group = model_->FindGroup("arms");
+  int free_states = 0;
+  int contacts = 0;
+  for (const bool table : {false, true}) {
+    auto world = CollisionWorld::Build(
+        model_, table ? Scene::Load(kRobots + "/madar/scenes/table.json") : Scene::Empty());
+    CollisionChecker fast(world);
+    CollisionChecker plain(world);
+    std::vector<std::pair<int, int>> a, b;
+    for (int i = 0; i < 600; ++i) {
+      Eigen::VectorXd q = i % 3 == 2 ? Random(rng) : NearArms(centers[i % 2], 0.6, rng);
+      if (i % 3 != 2) {
+        for (int v = 0; v < model_->num_variables(); ++v) {
+          if (std::find(arms_group.variables.begin(), arms_group.variables.end(), v) !=
+              arms_group.variables.end()) {
+            continue;
+          }
+          const auto& lim = model_->variables()[v].limits;
+          q[v] = std::clamp(q[v] + std::uniform_real_distribution<double>(-0.3, 0.3)(rng), lim.lower,
+                            lim.upper);
+        }
+      }
+      for (const Margin m : {Margin::kNone, Margin::kValidation, Margin::kPlanning}) {
+        fast.ContactPairs(q, *world->AllPairs(), m, a);
+        plain.ContactPairsPlainFcl(q, *world->AllPairs(), m, b);
+        std::sort(a.begin(), a.end());
+        std::sort(b.begin(), b.end());
+        ASSERT_EQ(a, b) << "table " << table << " state " << i << " margin " << static_cast<int>(m);
+        ASSERT_EQ(fast.InCollision(q, *world->AllPairs(), m), !b.empty()) << i;
+        const auto& arms = *world->GroupPairs("arms");
+        ASSERT_EQ(fast.InCollision(q, arms, m), plain.InCollisionPlainFcl(q, arms, m)) << i;
+        free_states += b.empty();
+        contacts += static_cast<int>(b.size());
+      }
+    }
+  }
+  std::printf("fast vs plain FCL, whole body: 2 x 600 states x 3 margins, %d free, %d contacts\n",
+              free_states, contacts);
+  EXPECT_GT(free_states, 100);
+}
+
 TEST_F(Madar, WrongSizeAndNaNStatesAreNamed) {
   CollisionChecker checker(world_);
   try {
