@@ -15,7 +15,7 @@ build_pkgs=(
   libspdlog-dev libfmt-dev libssl-dev
   libnlopt-cxx-dev
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
-  libcli11-dev nlohmann-json3-dev libtinyxml2-dev libassimp-dev
+  libcli11-dev nlohmann-json3-dev libtinyxml2-dev libassimp-dev libyaml-dev
 )
 test_pkgs=(
   libgtest-dev libgmock-dev libbenchmark-dev
