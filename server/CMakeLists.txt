@@ -16,6 +16,11 @@ add_library(synergos_server STATIC
   scene_service.cc
   synergies_service.cc
   evaluation_service.cc
+  goals.cc
+  model_selection.cc
+  planning_service.cc
+  recordings.cc
+  mapping_service.cc
   server.cc)
 add_library(synergos::server ALIAS synergos_server)
 target_include_directories(synergos_server PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
@@ -24,7 +29,8 @@ target_compile_definitions(synergos_server PRIVATE SYNERGOS_VERSION="${PROJECT_V
 target_link_libraries(synergos_server
   PUBLIC synergos::proto_api synergos::robot synergos::scene synergos::collision synergos::synergy
          synergos::synergy_storage synergos::common gRPC::grpc++ gRPC::grpc++_reflection
-  PRIVATE synergos::ik nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES} Threads::Threads)
+  PRIVATE synergos::ik synergos::planning synergos::tasks synergos::demo synergos::mapping synergos::learning
+          nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES} Threads::Threads)
 
 add_executable(synergosd main.cc)
 target_compile_definitions(synergosd PRIVATE SYNERGOS_DEFAULT_ROBOTS_DIR="${SYNERGOS_ROBOTS_DIR}")

@@ -43,21 +43,19 @@ void Call::CheckStop() const {
   }
 }
 
-grpc::ServerUnaryReactor* ServeUnaryImpl(Runtime& runtime, grpc::CallbackServerContext* context,
-                                         const char* method, const v1::RequestHeader& header,
-                                         v1::ResponseHeader* response_header,
-                                         std::function<void(Call&)> work) {
-  auto* reactor = new UnaryCallReactor();
-  Call& call = reactor->call;
-  call.method = method;
+void LogRefusal(const Call& call, const grpc::Status& status) {
+  log::Info("[" + (call.request_id.empty() ? std::string("-") : call.request_id) + "] " + call.method + " " +
+            StatusCodeName(status.error_code()) + ": " + status.error_message());
+}
+
+grpc::Status AdmitCall(Runtime& runtime, grpc::CallbackServerContext* context, const v1::RequestHeader& header,
+                       Call& call) {
   call.received = Clock::now();
   auto reject = [&](grpc::StatusCode code, const std::string& message) {
-    log::Info("[" + (call.request_id.empty() ? std::string("-") : call.request_id) + "] " + call.method +
-              " " + StatusCodeName(code) + ": " + message);
-    reactor->Finish(grpc::Status(code, message));
-    return reactor;
+    grpc::Status status(code, message);
+    LogRefusal(call, status);
+    return status;
   };
-
   if (header.request_id().empty()) {
     call.request_id = "srv-" + std::to_string(runtime.next_request.fetch_add(1));
   } else if (!ValidRequestId(header.request_id())) {
@@ -81,7 +79,6 @@ grpc::ServerUnaryReactor* ServeUnaryImpl(Runtime& runtime, grpc::CallbackServerC
                                    : "the bearer token is not valid");
     }
   }
-
   // The call's deadline, or the configured default for a call without one.
   const auto deadline = context->deadline();
   const auto now_system = std::chrono::system_clock::now();
@@ -90,49 +87,72 @@ grpc::ServerUnaryReactor* ServeUnaryImpl(Runtime& runtime, grpc::CallbackServerC
     remaining_s = std::chrono::duration<double>(deadline - now_system).count();
   }
   call.token.SetTimeout(std::max(0.0, remaining_s));
+  return grpc::Status::OK;
+}
 
-  const bool queued = runtime.scheduler->TrySubmit([reactor, response_header, work = std::move(work)] {
-    Call& call = reactor->call;
-    const Clock::time_point started = Clock::now();
-    grpc::Status status;
-    try {
-      if (call.token.IsCancelled()) {
-        throw CallError(grpc::StatusCode::CANCELLED, call.method + ": the call was cancelled while queued");
-      }
-      if (call.token.IsExpired()) {
-        throw CallError(grpc::StatusCode::DEADLINE_EXCEEDED,
-                        call.method + ": the deadline passed before the call could start (queued " +
-                            Millis(started - call.received) + ")");
-      }
-      work(call);
-    } catch (...) {
-      status = ToGrpcStatus(std::current_exception(), call.request_id);
+grpc::Status RunCall(Call& call, v1::ResponseHeader* response_header, const std::function<void(Call&)>& work) {
+  const Clock::time_point started = Clock::now();
+  grpc::Status status;
+  try {
+    if (call.token.IsCancelled()) {
+      throw CallError(grpc::StatusCode::CANCELLED, call.method + ": the call was cancelled while queued");
     }
-    const Clock::time_point done = Clock::now();
+    if (call.token.IsExpired()) {
+      throw CallError(grpc::StatusCode::DEADLINE_EXCEEDED,
+                      call.method + ": the deadline passed before the call could start (queued " +
+                          Millis(started - call.received) + ")");
+    }
+    work(call);
+  } catch (...) {
+    status = ToGrpcStatus(std::current_exception(), call.request_id);
+  }
+  const Clock::time_point done = Clock::now();
+  if (response_header != nullptr) {
     response_header->set_request_id(call.request_id);
     response_header->set_server_time_s(std::chrono::duration<double>(done - started).count());
     response_header->set_queue_time_s(std::chrono::duration<double>(started - call.received).count());
     response_header->set_server_version(SYNERGOS_VERSION);
-    const std::string line = "[" + call.request_id + "] " + call.method + " " +
-                             StatusCodeName(status.error_code()) + " in " + Millis(done - call.received) +
-                             (status.ok() ? std::string() : ": " + status.error_message());
-    if (status.ok()) {
-      log::Debug(line);
-    } else if (status.error_code() == grpc::StatusCode::INTERNAL) {
-      log::Error(line);
-    } else {
-      log::Info(line);
-    }
-    reactor->Finish(status);
-  });
-  if (!queued) {
-    if (runtime.draining.load()) {
-      return reject(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
-    }
-    return reject(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                  "the scheduler queue is full (" + std::to_string(runtime.scheduler->queue_limit()) +
-                      " calls waiting); retry later");
   }
+  const std::string line = "[" + call.request_id + "] " + call.method + " " + StatusCodeName(status.error_code()) +
+                           " in " + Millis(done - call.received) +
+                           (status.ok() ? std::string() : ": " + status.error_message());
+  if (status.ok()) {
+    log::Debug(line);
+  } else if (status.error_code() == grpc::StatusCode::INTERNAL) {
+    log::Error(line);
+  } else {
+    log::Info(line);
+  }
+  return status;
+}
+
+grpc::Status QueueRefusal(Runtime& runtime, const Call& call) {
+  grpc::Status status =
+      runtime.draining.load()
+          ? grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down")
+          : grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                         "the scheduler queue is full (" + std::to_string(runtime.scheduler->queue_limit()) +
+                             " calls waiting); retry later");
+  LogRefusal(call, status);
+  return status;
+}
+
+grpc::ServerUnaryReactor* ServeUnaryImpl(Runtime& runtime, grpc::CallbackServerContext* context,
+                                         const char* method, const v1::RequestHeader& header,
+                                         v1::ResponseHeader* response_header,
+                                         std::function<void(Call&)> work) {
+  auto* reactor = new UnaryCallReactor();
+  Call& call = reactor->call;
+  call.method = method;
+  const grpc::Status admitted = AdmitCall(runtime, context, header, call);
+  if (!admitted.ok()) {
+    reactor->Finish(admitted);
+    return reactor;
+  }
+  const bool queued = runtime.scheduler->TrySubmit([reactor, response_header, work = std::move(work)] {
+    reactor->Finish(RunCall(reactor->call, response_header, work));
+  });
+  if (!queued) reactor->Finish(QueueRefusal(runtime, call));
   return reactor;
 }
 

@@ -50,6 +50,23 @@ class UnaryCallReactor : public grpc::ServerUnaryReactor {
   Call call;
 };
 
+/// Admission (request id, shutdown, readiness, bearer token) and the deadline: fills `call` (its
+/// request id, received time and token) and returns OK, or the status to answer with (logged).
+grpc::Status AdmitCall(Runtime& runtime, grpc::CallbackServerContext* context, const v1::RequestHeader& header,
+                       Call& call);
+
+/// Runs `work` on the calling thread (a scheduler worker): refuses a call cancelled or expired
+/// while queued, converts exceptions (status.h), fills `response_header` (may be null) and writes
+/// the call's log line. Returns the call's status.
+grpc::Status RunCall(Call& call, v1::ResponseHeader* response_header, const std::function<void(Call&)>& work);
+
+/// The status of a call that found the scheduler's queue full (or the server shutting down),
+/// logged.
+grpc::Status QueueRefusal(Runtime& runtime, const Call& call);
+
+/// Logs a refused call with its status (one info line).
+void LogRefusal(const Call& call, const grpc::Status& status);
+
 /// Admits a call and runs `work` on the scheduler; `work` fills `response` (its header is filled
 /// here) or throws. Returns the reactor that gRPC's callback API expects.
 grpc::ServerUnaryReactor* ServeUnaryImpl(Runtime& runtime, grpc::CallbackServerContext* context,

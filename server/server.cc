@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "core/common/error.h"
 #include "core/common/hash.h"
@@ -51,6 +52,8 @@ void SynergosServer::Load() {
   // Build the first collision world now: a robot description that FCL cannot take fails at start.
   entry.scenes->Current()->World();
   state_.default_robot = config_.robot;
+  state_.robots_dir = config_.robots_dir;
+  state_.data_dir = config_.data_dir;
   state_.robots.emplace(config_.robot, std::move(entry));
 
   const std::string defaults_dir = (robot_dir / "models").string();
@@ -67,6 +70,9 @@ void SynergosServer::Start() {
   scheduler_ = std::make_unique<Scheduler>(static_cast<std::size_t>(config_.worker_threads),
                                            static_cast<std::size_t>(config_.queue_limit));
   state_.runtime.scheduler = scheduler_.get();
+  // The planning pool has as many threads as the cores (or worker_threads): every Plan call races
+  // its instances here, so concurrent plans share the cores instead of oversubscribing them.
+  state_.planning_pool = std::make_unique<planning::ThreadPool>(static_cast<std::size_t>(config_.worker_threads));
   state_.runtime.default_deadline_s = config_.default_deadline_s;
   state_.runtime.bearer_token = config_.bearer_token;
 
@@ -74,6 +80,8 @@ void SynergosServer::Start() {
   scene_service_ = std::make_unique<SceneService>(state_);
   synergies_service_ = std::make_unique<SynergiesService>(state_);
   evaluation_service_ = std::make_unique<EvaluationService>(state_);
+  planning_service_ = std::make_unique<PlanningService>(state_);
+  mapping_service_ = std::make_unique<MappingService>(state_);
 
   grpc::EnableDefaultHealthCheckService(true);
   if (config_.reflection) grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -100,6 +108,8 @@ void SynergosServer::Start() {
   builder.RegisterService(scene_service_.get());
   builder.RegisterService(synergies_service_.get());
   builder.RegisterService(evaluation_service_.get());
+  builder.RegisterService(planning_service_.get());
+  builder.RegisterService(mapping_service_.get());
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) {
     throw std::runtime_error("cannot listen on '" + config_.listen + "' (address in use or not valid)");
@@ -109,7 +119,8 @@ void SynergosServer::Start() {
   log::Info("synergosd listening on " + config_.listen + " (port " + std::to_string(port_) + ", " +
             (config_.tls.enabled() ? (config_.tls.require_client_cert ? "mutual TLS" : "TLS") : "plaintext") +
             ", " + std::to_string(scheduler_->num_threads()) + " workers, queue " +
-            std::to_string(scheduler_->queue_limit()) + (config_.bearer_token.empty() ? "" : ", bearer token") +
+            std::to_string(scheduler_->queue_limit()) + ", " + std::to_string(state_.planning_pool->size()) +
+            " planning threads" + (config_.bearer_token.empty() ? "" : ", bearer token") +
             (config_.reflection ? ", reflection" : "") + ")");
 
   if (!config_.port_file.empty()) {
@@ -129,11 +140,18 @@ void SynergosServer::Shutdown() {
   log::Info("shutting down: draining calls for up to " + std::to_string(config_.shutdown_drain_s) + " s");
   state_.runtime.draining = true;
   server_->GetHealthCheckService()->SetServingStatus(false);
-  const auto deadline = std::chrono::system_clock::now() +
-                        std::chrono::duration_cast<std::chrono::system_clock::duration>(
-                            std::chrono::duration<double>(config_.shutdown_drain_s));
-  // Calls still running at the deadline are cancelled: their tokens stop the work (call.h).
-  server_->Shutdown(deadline);
+  // The drain waits for the calls (running and queued on the scheduler), not for the clients'
+  // connections: grpc::Server::Shutdown(deadline) also waits until every client has closed its
+  // channel after the GOAWAY, which idle clients that keep their channels open do only when the
+  // deadline forces them (seconds of a stopped server doing nothing). So: wait for the work, then
+  // shut gRPC down at once; calls still running then are cancelled and their tokens stop the work.
+  const auto until = std::chrono::steady_clock::now() +
+                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                         std::chrono::duration<double>(config_.shutdown_drain_s));
+  while ((scheduler_->running() > 0 || scheduler_->queued() > 0) && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  server_->Shutdown(std::chrono::system_clock::now());
   scheduler_->Shutdown();
   server_->Wait();
   log::Info("synergosd stopped");

@@ -1,18 +1,20 @@
 #pragma once
 // The gRPC services: thin adapters that turn a request into core calls and the results into a
 // response (docs/server.md). Each RPC body runs on the scheduler through ServeUnary (call.h).
-// RPCs whose core is not built yet (Planning, Mapping, Synergies.Learn and SelectForTask) are not
-// overridden: the generated base class answers UNIMPLEMENTED for them.
+// Every RPC of the API is served: Robot, Scene, Planning, Mapping, Synergies and Evaluation.
 
 #include <map>
 #include <memory>
 #include <string>
 
+#include "core/planning/thread_pool.h"
 #include "core/robot/robot_model.h"
 #include "server/call.h"
 #include "server/model_registry.h"
 #include "server/scene_registry.h"
 #include "synergos/v1/evaluation.grpc.pb.h"
+#include "synergos/v1/mapping.grpc.pb.h"
+#include "synergos/v1/planning.grpc.pb.h"
 #include "synergos/v1/robot.grpc.pb.h"
 #include "synergos/v1/scene.grpc.pb.h"
 #include "synergos/v1/synergies.grpc.pb.h"
@@ -32,6 +34,11 @@ struct ServerState {
   std::map<std::string, RobotEntry> robots;
   std::string default_robot;
   std::unique_ptr<ModelRegistry> models;  ///< models of the default robot
+  /// The one pool every Plan call races its instances on, sized to the cores (worker_threads):
+  /// however many Plan calls run, at most this many planner instances run at once.
+  std::unique_ptr<planning::ThreadPool> planning_pool;
+  std::string robots_dir;  ///< robot descriptions (tasks: <robots_dir>/<robot>/tasks)
+  std::string data_dir;    ///< recordings of Mapping.MapFile and Synergies.Learn; empty: none
 
   /// `name` empty: the default robot. @throws NotFound naming "robot".
   const RobotEntry& Robot(const std::string& name) const;
@@ -90,6 +97,10 @@ class SynergiesService final : public v1::Synergies::CallbackService {
                                          v1::ReloadModelsResponse*) override;
   grpc::ServerUnaryReactor* TaskLikeness(grpc::CallbackServerContext*, const v1::TaskLikenessRequest*,
                                          v1::TaskLikenessResponse*) override;
+  grpc::ServerUnaryReactor* Learn(grpc::CallbackServerContext*, const v1::LearnRequest*,
+                                  v1::LearnResponse*) override;
+  grpc::ServerUnaryReactor* SelectForTask(grpc::CallbackServerContext*, const v1::SelectForTaskRequest*,
+                                          v1::SelectForTaskResponse*) override;
 
  private:
   ServerState& state_;
@@ -100,6 +111,28 @@ class EvaluationService final : public v1::Evaluation::CallbackService {
   explicit EvaluationService(ServerState& state) : state_(state) {}
   grpc::ServerUnaryReactor* EvaluatePath(grpc::CallbackServerContext*, const v1::EvaluatePathRequest*,
                                          v1::EvaluatePathResponse*) override;
+
+ private:
+  ServerState& state_;
+};
+
+class PlanningService final : public v1::Planning::CallbackService {
+ public:
+  explicit PlanningService(ServerState& state) : state_(state) {}
+  grpc::ServerUnaryReactor* Plan(grpc::CallbackServerContext*, const v1::PlanRequest*, v1::PlanResponse*) override;
+  grpc::ServerWriteReactor<v1::PlanEvent>* PlanWithProgress(grpc::CallbackServerContext*,
+                                                             const v1::PlanRequest*) override;
+
+ private:
+  ServerState& state_;
+};
+
+class MappingService final : public v1::Mapping::CallbackService {
+ public:
+  explicit MappingService(ServerState& state) : state_(state) {}
+  grpc::ServerReadReactor<v1::MapStreamMessage>* MapStream(grpc::CallbackServerContext*, v1::MapResponse*) override;
+  grpc::ServerUnaryReactor* MapFile(grpc::CallbackServerContext*, const v1::MapFileRequest*,
+                                    v1::MapResponse*) override;
 
  private:
   ServerState& state_;

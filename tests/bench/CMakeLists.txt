@@ -5,6 +5,7 @@ add_executable(synergos-bench
   bench_ik.cc
   bench_mapping.cc
   bench_planning.cc
+  bench_rpc.cc
   bench_hd.cc
   bench_fos.cc
   bench_synergy_tree.cc
@@ -20,3 +21,8 @@ target_link_libraries(synergos-bench PRIVATE synergos::trajectory)
 # bench_hd drives OMPL directly (the planar arm of Fig 4.8).
 target_include_directories(synergos-bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(synergos-bench PRIVATE ${OMPL_LIBRARIES})
+# bench_rpc starts the real synergosd and calls it through the generated client.
+find_package(gRPC CONFIG REQUIRED)
+target_link_libraries(synergos-bench PRIVATE synergos::proto_api gRPC::grpc++)
+target_compile_definitions(synergos-bench PRIVATE SYNERGOSD_PATH="$<TARGET_FILE:synergosd>")
+add_dependencies(synergos-bench synergosd)

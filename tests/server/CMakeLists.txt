@@ -14,12 +14,19 @@ target_include_directories(synergos_test_health PUBLIC ${CMAKE_CURRENT_BINARY_DI
 target_link_libraries(synergos_test_health PUBLIC protobuf::libprotobuf gRPC::grpc++)
 target_compile_options(synergos_test_health PRIVATE -Wno-all -Wno-extra)
 
-synergos_test(NAME server_test
-  SOURCES server_test.cc
-  DEPS synergos::proto_api synergos_test_health synergos::robot synergos::synergy_storage
-  LABELS integration)
-target_compile_definitions(server_test PRIVATE SYNERGOSD_PATH="$<TARGET_FILE:synergosd>")
+# One ctest for the whole executable (not one per gtest case): its cases share one synergosd
+# (SetUpTestSuite), so the server starts once instead of once per case.
+find_package(GTest REQUIRED)
+add_executable(server_test server_test.cc)
+target_link_libraries(server_test PRIVATE synergos::proto_api synergos_test_health synergos::robot
+                                          synergos::synergy_storage GTest::gtest GTest::gtest_main)
+target_compile_definitions(server_test PRIVATE
+  SYNERGOSD_PATH="$<TARGET_FILE:synergosd>"
+  SYNERGOS_TEST_ROBOTS_DIR="${SYNERGOS_ROBOTS_DIR}"
+  SYNERGOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 add_dependencies(server_test synergosd)
+add_test(NAME server_test COMMAND server_test)
+set_tests_properties(server_test PROPERTIES LABELS integration TIMEOUT 300)
 
 add_test(NAME server_python_client
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_client_test.py

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """A client in another language: Python with Debian's python3-grpcio. Generates the Python code at
 test time (grpc_tools.protoc when installed, otherwise protoc --python_out plus grpc_python_plugin),
-starts the real synergosd on a free loopback port and calls Robot and Scene RPCs."""
+starts the real synergosd on a free loopback port and calls Robot, Scene and Planning RPCs."""
 
 import argparse
 import importlib
@@ -29,6 +29,15 @@ def generate(proto_dir, out_dir):
                                  "--grpc_python_out=" + out_dir] + protos)
     for pkg in ("synergos", "synergos/v1"):
         open(os.path.join(out_dir, pkg, "__init__.py"), "a").close()
+
+
+def desc_home_elbow(desc):
+    """The left elbow's value in the named state `home`."""
+    for state in desc.named_states:
+        if state.name == "home":
+            values = dict(zip(state.values.names, state.values.positions))
+            return values["left_elbow_joint"]
+    raise KeyError("home")
 
 
 def main():
@@ -97,7 +106,33 @@ def main():
         assert abs(box.pose.orientation.w - 1.0) < 1e-12, box.pose  # normalised
         version = scene.GetSceneVersion(scene_pb2.GetSceneVersionRequest(), timeout=10)
         assert version.version == diff.version
-        print("python client: Robot and Scene RPCs OK (scene version %d)" % version.version)
+
+        planning_pb2 = importlib.import_module("synergos.v1.planning_pb2")
+        planning_grpc = importlib.import_module("synergos.v1.planning_pb2_grpc")
+        planning = planning_grpc.PlanningStub(channel)
+        plan = planning.Plan(planning_pb2.PlanRequest(
+            header=common.RequestHeader(request_id="py-plan-1"), group="arms",
+            goal=planning_pb2.PlanGoal(named_state="ready"), planner="rrtconnect", model="none",
+            allowed_time_s=10, num_instances=2, seed=5), timeout=30)
+        assert plan.header.request_id == "py-plan-1", plan.header
+        assert plan.result.status.code == common.Status.SUCCESS, plan.result.status
+        assert len(plan.result.trajectory.joint_names) == 12
+        assert len(plan.result.trajectory.points) >= 2
+        assert plan.result.seed == 5 and plan.result.scene_version == version.version
+        events = list(planning.PlanWithProgress(planning_pb2.PlanRequest(
+            group="left_arm", goal=planning_pb2.PlanGoal(joint_state=common.JointState(
+                names=["left_elbow_joint"], positions=[desc_home_elbow(desc) + 0.05])),
+            planner="rrtconnect", model="none", num_instances=1), timeout=30))
+        assert events and events[-1].HasField("result"), events
+        assert events[-1].result.status.code == common.Status.SUCCESS
+        try:
+            planning.Plan(planning_pb2.PlanRequest(group="armz", goal=planning_pb2.PlanGoal(named_state="ready")),
+                          timeout=10)
+            sys.exit("expected NOT_FOUND")
+        except grpc.RpcError as e:
+            assert e.code() == grpc.StatusCode.NOT_FOUND and "group" in e.details(), e
+        print("python client: Robot, Scene and Planning RPCs OK (scene version %d, %d path points)"
+              % (version.version, len(plan.result.trajectory.points)))
 
         server.send_signal(signal.SIGTERM)
         rc = server.wait(timeout=30)

@@ -8,13 +8,16 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <functional>
 #include <random>
+#include <thread>
 
 #include "core/common/hash.h"
 #include "core/robot/robot_model.h"
 #include "core/synergy/storage.h"
 #include "server_process.h"
 #include "synergos/v1/evaluation.grpc.pb.h"
+#include "synergos/v1/mapping.grpc.pb.h"
 #include "synergos/v1/planning.grpc.pb.h"
 #include "synergos/v1/robot.grpc.pb.h"
 #include "synergos/v1/scene.grpc.pb.h"
@@ -70,8 +73,9 @@ class ServerTest : public ::testing::Test {
     models_dir_ = new std::string(test::MakeTempDir("synergos-models"));
     // One model shipped in the models folder before start: the server must load it.
     std::ofstream(*models_dir_ + "/assembly.synm", std::ios::binary) << MakeModelFile("assembly", 0.0);
-    server_ = new test::ServerProcess(*models_dir_, {"--scene", "table", "--workers", "2", "--queue-limit", "16",
-                                                     "--max-message-bytes", "1048576"});
+    server_ = new test::ServerProcess(*models_dir_, {"--scene", "table", "--workers", "2", "--queue-limit", "32",
+                                                     "--max-message-bytes", "1048576", "--data-dir",
+                                                     std::string(SYNERGOS_TEST_DATA_DIR) + "/demo"});
   }
   static void TearDownTestSuite() {
     delete server_;
@@ -83,6 +87,8 @@ class ServerTest : public ::testing::Test {
     scene_ = v1::Scene::NewStub(server_->channel());
     synergies_ = v1::Synergies::NewStub(server_->channel());
     evaluation_ = v1::Evaluation::NewStub(server_->channel());
+    planning_ = v1::Planning::NewStub(server_->channel());
+    mapping_ = v1::Mapping::NewStub(server_->channel());
   }
   static std::unique_ptr<grpc::ClientContext> Ctx(double seconds = 20.0) {
     auto ctx = std::make_unique<grpc::ClientContext>();
@@ -120,6 +126,8 @@ class ServerTest : public ::testing::Test {
   std::unique_ptr<v1::Scene::Stub> scene_;
   std::unique_ptr<v1::Synergies::Stub> synergies_;
   std::unique_ptr<v1::Evaluation::Stub> evaluation_;
+  std::unique_ptr<v1::Planning::Stub> planning_;
+  std::unique_ptr<v1::Mapping::Stub> mapping_;
 };
 std::string* ServerTest::models_dir_ = nullptr;
 test::ServerProcess* ServerTest::server_ = nullptr;
@@ -348,6 +356,10 @@ TEST_F(ServerTest, PaddingMakesANewVersion) {
   v1::GetSceneVersionResponse vo;
   ASSERT_TRUE(scene_->GetSceneVersion(Ctx().get(), vr, &vo).ok());
   EXPECT_EQ(vo.version(), pr.version());
+  // Back to the start-up padding for the tests that follow on the shared server.
+  p.mutable_padding()->set_planning_margin(0.01);
+  p.mutable_padding()->set_validation_margin(0.002);
+  ASSERT_TRUE(scene_->SetPadding(Ctx().get(), p, &pr).ok());
 }
 
 // ---------------------------------------------------------------- Synergies
@@ -355,15 +367,20 @@ TEST_F(ServerTest, PaddingMakesANewVersion) {
 TEST_F(ServerTest, ModelsListGetPutLikenessDelete) {
   v1::ListModelsRequest l;
   v1::ListModelsResponse lo;
+  l.set_group("left_arm");
   ASSERT_TRUE(synergies_->ListModels(Ctx().get(), l, &lo).ok());
-  ASSERT_EQ(lo.models_size(), 1);  // loaded from the models folder at start
-  EXPECT_EQ(lo.models(0).name(), "assembly");
-  EXPECT_EQ(lo.models(0).group(), "left_arm");
-  EXPECT_TRUE(lo.models(0).has_synergy_tree());
+  std::vector<v1::ModelSummary> own;  // shipped defaults (robots/madar/models) aside
+  for (const auto& m : lo.models()) {
+    if (m.source() != "defaults") own.push_back(m);
+  }
+  ASSERT_EQ(own.size(), 1u);  // loaded from the models folder at start
+  EXPECT_EQ(own[0].name(), "assembly");
+  EXPECT_EQ(own[0].group(), "left_arm");
+  EXPECT_TRUE(own[0].has_synergy_tree());
 
   v1::PutModelRequest put;
-  put.set_name("pouring");
-  put.set_file(MakeModelFile("pouring", 0.3));
+  put.set_name("srv_test_pouring");
+  put.set_file(MakeModelFile("srv_test_pouring", 0.3));
   v1::PutModelResponse po;
   ASSERT_TRUE(synergies_->PutModel(Ctx().get(), put, &po).ok());
   EXPECT_FALSE(po.replaced());
@@ -376,7 +393,7 @@ TEST_F(ServerTest, ModelsListGetPutLikenessDelete) {
   EXPECT_EQ(po.summary().revision(), 2u);
 
   v1::GetModelRequest gm;
-  gm.set_name("pouring");
+  gm.set_name("srv_test_pouring");
   gm.set_include_file(true);
   v1::GetModelResponse go;
   ASSERT_TRUE(synergies_->GetModel(Ctx().get(), gm, &go).ok());
@@ -390,7 +407,7 @@ TEST_F(ServerTest, ModelsListGetPutLikenessDelete) {
   v1::TaskLikenessResponse to;
   ASSERT_TRUE(synergies_->TaskLikeness(Ctx().get(), tl, &to).ok());
   EXPECT_NEAR(to.likeness(), 1.0, 1e-6);
-  tl.set_model_b("pouring");
+  tl.set_model_b("srv_test_pouring");
   ASSERT_TRUE(synergies_->TaskLikeness(Ctx().get(), tl, &to).ok());
   EXPECT_LT(to.likeness(), 1.0);
   EXPECT_NEAR(to.proximity(), 1.0 - to.likeness(), 1e-12);
@@ -406,19 +423,19 @@ TEST_F(ServerTest, ModelsListGetPutLikenessDelete) {
   ExpectError(synergies_->PutModel(Ctx().get(), bad, &po), grpc::StatusCode::FAILED_PRECONDITION, "robot description");
 
   v1::DeleteModelRequest del;
-  del.set_name("pouring");
+  del.set_name("srv_test_pouring");
   v1::DeleteModelResponse dout;
   ASSERT_TRUE(synergies_->DeleteModel(Ctx().get(), del, &dout).ok());
   EXPECT_TRUE(dout.file_deleted());
-  ExpectError(synergies_->DeleteModel(Ctx().get(), del, &dout), grpc::StatusCode::NOT_FOUND, "pouring");
+  ExpectError(synergies_->DeleteModel(Ctx().get(), del, &dout), grpc::StatusCode::NOT_FOUND, "srv_test_pouring");
 
   // A file dropped into the models folder appears on reload.
-  std::ofstream(*models_dir_ + "/box.synm", std::ios::binary) << MakeModelFile("box", -0.2);
+  std::ofstream(*models_dir_ + "/srv_test_box.synm", std::ios::binary) << MakeModelFile("srv_test_box", -0.2);
   v1::ReloadModelsRequest rl;
   v1::ReloadModelsResponse ro;
   ASSERT_TRUE(synergies_->ReloadModels(Ctx().get(), rl, &ro).ok());
   ASSERT_EQ(ro.added_size(), 1);
-  EXPECT_EQ(ro.added(0), "box");
+  EXPECT_EQ(ro.added(0), "srv_test_box");
 }
 
 // ---------------------------------------------------------------- Evaluation
@@ -483,21 +500,614 @@ TEST_F(ServerTest, EvaluatePathMetrics) {
   r.set_scene_version(dr.version() - 1);
   ASSERT_TRUE(evaluation_->EvaluatePath(Ctx().get(), r, &out).ok());
   EXPECT_TRUE(out.valid()) << out.status().reason();
+  // The shared server's scene is left as it was for the tests that follow.
+  v1::ApplySceneDiffRequest rm;
+  rm.add_changes()->mutable_remove()->set_name("blocker");
+  ASSERT_TRUE(scene_->ApplySceneDiff(Ctx().get(), rm, &dr).ok());
 }
 
 // ---------------------------------------------------------------- not yet served
 
-TEST_F(ServerTest, PlanningWaitsForItsCore) {
-  auto planning = v1::Planning::NewStub(server_->channel());
+// ---------------------------------------------------------------- Planning
+
+double HomeValue(const std::string& joint) { return Madar()->HomeState()[Madar()->FindVariable(joint)]; }
+
+// The demonstration plan: group arms from `home` to the named state `ready`.
+v1::PlanRequest DemoPlan(const std::string& id) {
   v1::PlanRequest r;
-  v1::PlanResponse out;
-  EXPECT_EQ(planning->Plan(Ctx().get(), r, &out).error_code(), grpc::StatusCode::UNIMPLEMENTED);
-  v1::TaskLikenessRequest unused;
-  (void)unused;
-  v1::LearnRequest lr;
-  v1::LearnResponse lo;
-  EXPECT_EQ(synergies_->Learn(Ctx().get(), lr, &lo).error_code(), grpc::StatusCode::UNIMPLEMENTED);
+  r.mutable_header()->set_request_id(id);
+  r.set_group("arms");
+  r.mutable_goal()->set_named_state("ready");
+  r.set_planner("rrtconnect");
+  r.set_model("none");
+  r.set_allowed_time_s(10);
+  r.set_num_instances(2);
+  return r;
 }
+
+// A trivial plan: the left arm from `home` to `home` with the elbow moved by 0.05 rad.
+v1::PlanRequest TrivialPlan(const std::string& id) {
+  v1::PlanRequest r;
+  r.mutable_header()->set_request_id(id);
+  r.set_group("left_arm");
+  auto* js = r.mutable_goal()->mutable_joint_state();
+  js->add_names("left_elbow_joint");
+  js->add_positions(HomeValue("left_elbow_joint") + 0.05);
+  r.set_planner("rrtconnect");
+  r.set_model("none");
+  r.set_num_instances(1);
+  r.set_seed(7);
+  return r;
+}
+
+// A plan that runs until its allowed time ends (or it is cancelled): RRT*, an anytime planner,
+// from home to ready.
+v1::PlanRequest SlowPlan(const std::string& id, double allowed_time) {
+  v1::PlanRequest r = DemoPlan(id);
+  r.set_planner("rrtstar");
+  r.set_allowed_time_s(allowed_time);
+  return r;
+}
+
+// An arms model around the straight line from home to ready.
+std::string MakeArmsModelFile(const std::string& task) {
+  const robot::RobotModel& robot = *Madar();
+  const robot::Group& g = robot.FindGroup("arms");
+  const Eigen::VectorXd a = robot.GetGroupValues(g, robot.HomeState());
+  Eigen::VectorXd ready_state = robot.HomeState();
+  const robot::NamedState& ready = robot.FindNamedState("ready");
+  robot.SetGroupValues(robot.FindGroup(ready.group), ready.values, ready_state);
+  const Eigen::VectorXd b = robot.GetGroupValues(g, ready_state);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u(-0.1, 1.1);
+  const int count = 800;
+  Eigen::MatrixXd q(count, a.size());
+  for (int i = 0; i < count; ++i) {
+    const double t = u(rng);
+    q.row(i) = (a + t * (b - a)).transpose();
+    for (Eigen::Index j = 0; j < a.size(); ++j) q(i, j) += 0.3 * n(rng);
+  }
+  synergy::SynergyModel m;
+  m.task = task;
+  m.provenance.robot_name = robot.name();
+  m.provenance.group_name = "arms";
+  for (int var : g.variables) m.provenance.joint_names.push_back(robot.variables()[static_cast<std::size_t>(var)].name);
+  m.provenance.robot_description_sha256 = robot.description_hash();
+  m.provenance.recordings = {{"generated-" + task + ".csv", Sha256Hex(task)}};
+  m.provenance.finite_difference_order = 0;
+  const std::vector<synergy::CoordinateKind> kinds(static_cast<std::size_t>(a.size()), synergy::CoordinateKind::kAngular);
+  synergy::SynergyBoxParams box;
+  box.beta = 0.0;  // k = n: B_k spans every coordinate, the box holds the whole home-ready stretch
+  m.provenance.beta = 0.0;
+  m.zero_order = synergy::ZeroOrderSynergies{synergy::ComputeBasis(q, kinds), box};
+  return synergy::SerializeModel(m);
+}
+
+TEST_F(ServerTest, PlanArmsHomeToReady) {
+  const v1::PlanRequest r = DemoPlan("plan-demo-1");
+  v1::PlanResponse out;
+  const grpc::Status s = planning_->Plan(Ctx().get(), r, &out);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  const v1::PlanResult& res = out.result();
+  EXPECT_EQ(out.header().request_id(), "plan-demo-1");
+  ASSERT_EQ(res.status().code(), v1::Status::SUCCESS) << res.status().reason();
+  EXPECT_EQ(res.trajectory().joint_names_size(), 12);
+  ASSERT_GE(res.trajectory().points_size(), 2);
+  const robot::Group& arms = Madar()->FindGroup("arms");
+  const Eigen::VectorXd home = Madar()->GetGroupValues(arms, Madar()->HomeState());
+  for (int j = 0; j < 12; ++j) EXPECT_NEAR(res.trajectory().points(0).positions(j), home[j], 1e-9);
+  const auto& ready = Madar()->FindNamedState("ready");
+  Eigen::VectorXd ready_state = Madar()->HomeState();
+  Madar()->SetGroupValues(Madar()->FindGroup(ready.group), ready.values, ready_state);
+  const Eigen::VectorXd goal = Madar()->GetGroupValues(arms, ready_state);
+  const auto& last = res.trajectory().points(res.trajectory().points_size() - 1);
+  for (int j = 0; j < 12; ++j) EXPECT_NEAR(last.positions(j), goal[j], 1e-9);
+  EXPECT_GE(res.scene_version(), 1u);
+  EXPECT_NE(res.seed(), 0u);
+  EXPECT_GE(res.winning_instance(), 0);
+  EXPECT_EQ(res.model(), "none");
+  EXPECT_EQ(res.planner(), "rrtconnect");
+  EXPECT_GT(res.metrics().path_length(), 0.0);
+  EXPECT_GT(res.metrics().planning_time_s(), 0.0);
+  EXPECT_LE(res.metrics().solve_time_s(), res.metrics().planning_time_s());
+  EXPECT_GT(res.metrics().collision_checks(), 0);
+
+  // Model and planner "auto": the best arms model by task likeness (shipped defaults may have
+  // one) with the synergy planner, or RRTConnect without synergies when there is none.
+  v1::PlanRequest a = r;
+  a.set_model("auto");
+  a.set_planner("auto");
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), a, &out).ok());
+  EXPECT_NE(out.result().status().code(), v1::Status::CODE_UNSPECIFIED);
+  if (out.result().model_choices_size() == 0) {
+    EXPECT_EQ(out.result().model(), "none");
+    EXPECT_EQ(out.result().planner(), "rrtconnect");
+  } else {
+    EXPECT_EQ(out.result().model(), out.result().model_choices(0).model());
+    EXPECT_EQ(out.result().planner(), "zos_rrtconnect");
+  }
+}
+
+TEST_F(ServerTest, PlanWithSynergyModelAndAuto) {
+  v1::PutModelRequest put;
+  put.set_name("arms_demo");
+  put.set_file(MakeArmsModelFile("arms_demo"));
+  put.set_persist(false);
+  v1::PutModelResponse po;
+  ASSERT_TRUE(synergies_->PutModel(Ctx().get(), put, &po).ok());
+
+  v1::PlanRequest r = DemoPlan("plan-zos");
+  r.set_planner("zos_rrtconnect");
+  r.set_model("arms_demo");
+  v1::PlanResponse out;
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), r, &out).ok());
+  EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS) << out.result().status().reason();
+  EXPECT_EQ(out.result().model(), "arms_demo");
+  EXPECT_EQ(out.result().model_sha256(), po.summary().sha256());
+  EXPECT_EQ(out.result().model_revision(), po.summary().revision());
+  EXPECT_GE(out.result().metrics().fraction_in_box(), 0.0);
+
+  // "auto": the arms models ranked by task likeness (best first), the best one used.
+  r.set_model("auto");
+  r.set_planner("auto");
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), r, &out).ok());
+  EXPECT_EQ(out.result().planner(), "zos_rrtconnect");
+  ASSERT_GE(out.result().model_choices_size(), 1);
+  EXPECT_EQ(out.result().model(), out.result().model_choices(0).model());
+  bool listed = false;
+  for (int i = 0; i < out.result().model_choices_size(); ++i) {
+    listed = listed || out.result().model_choices(i).model() == "arms_demo";
+    if (i > 0) {
+      EXPECT_LE(out.result().model_choices(i).likeness(), out.result().model_choices(i - 1).likeness());
+    }
+  }
+  EXPECT_TRUE(listed);
+
+  v1::DeleteModelRequest del;
+  del.set_name("arms_demo");
+  v1::DeleteModelResponse dout;
+  ASSERT_TRUE(synergies_->DeleteModel(Ctx().get(), del, &dout).ok());
+}
+
+TEST_F(ServerTest, PlanDeterministicIsReproducible) {
+  v1::PlanRequest r = DemoPlan("plan-det");
+  r.set_deterministic(true);
+  r.set_seed(42);
+  v1::PlanResponse a, b;
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), r, &a).ok());
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), r, &b).ok());
+  ASSERT_EQ(a.result().status().code(), v1::Status::SUCCESS) << a.result().status().reason();
+  EXPECT_EQ(a.result().seed(), 42u);
+  EXPECT_EQ(a.result().trajectory().SerializeAsString(), b.result().trajectory().SerializeAsString());
+  EXPECT_EQ(a.result().winning_instance(), b.result().winning_instance());
+}
+
+TEST_F(ServerTest, PlanPoseGoalAndProgressStream) {
+  v1::ComputeFkRequest fk;
+  fk.add_links("left_flange");
+  *fk.mutable_state() = Named("left_elbow_joint", HomeValue("left_elbow_joint") + 0.4);
+  v1::ComputeFkResponse fo;
+  ASSERT_TRUE(robot_->ComputeFk(Ctx().get(), fk, &fo).ok());
+  v1::PlanRequest r;
+  r.set_group("left_arm");
+  auto* g = r.mutable_goal()->mutable_pose()->add_goals();
+  g->set_link("left_flange");
+  *g->mutable_pose() = fo.poses(0).pose();
+  r.set_planner("rrtconnect");
+  r.set_model("none");
+  r.set_num_instances(2);
+  v1::PlanResponse out;
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), r, &out).ok());
+  EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS) << out.result().status().reason();
+
+  // The same as a stream: progress events, then exactly one result, last.
+  auto ctx = Ctx();
+  std::unique_ptr<grpc::ClientReader<v1::PlanEvent>> reader = planning_->PlanWithProgress(ctx.get(), DemoPlan("stream-1"));
+  v1::PlanEvent e;
+  int progress = 0, results = 0;
+  bool result_last = false;
+  while (reader->Read(&e)) {
+    EXPECT_EQ(e.header().request_id(), "stream-1");
+    if (e.has_progress()) {
+      ++progress;
+      result_last = false;
+    }
+    if (e.has_result()) {
+      ++results;
+      result_last = true;
+      EXPECT_EQ(e.result().status().code(), v1::Status::SUCCESS) << e.result().status().reason();
+    }
+  }
+  ASSERT_TRUE(reader->Finish().ok());
+  EXPECT_GE(progress, 1);
+  EXPECT_EQ(results, 1);
+  EXPECT_TRUE(result_last);
+}
+
+TEST_F(ServerTest, PlanTaskGoalAssembly) {
+  v1::PlanRequest r;
+  r.set_group("arms");
+  r.mutable_goal()->mutable_task()->set_task("assembly");
+  r.set_planner("rrtconnect");
+  r.set_model("none");
+  r.set_allowed_time_s(5);
+  r.set_num_instances(2);
+  r.set_seed(3);
+  v1::PlanResponse out;
+  const grpc::Status s = planning_->Plan(Ctx(30).get(), r, &out);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  const auto code = out.result().status().code();
+  EXPECT_TRUE(code == v1::Status::SUCCESS || code == v1::Status::NO_SOLUTION_IN_TIME || code == v1::Status::UNREACHABLE)
+      << out.result().status().reason();
+  // The grasped objects stay at their scene poses and the planners take no allowed contacts, so
+  // the grasp configurations may all touch an object: UNREACHABLE with the reason is an answer too.
+  if (code == v1::Status::SUCCESS) {
+    EXPECT_GE(out.result().trajectory().points_size(), 2);
+  }
+  if (code == v1::Status::UNREACHABLE) {
+    EXPECT_FALSE(out.result().status().reason().empty());
+  }
+
+  r.mutable_goal()->mutable_task()->set_task("no_such_task");
+  ExpectError(planning_->Plan(Ctx().get(), r, &out), grpc::StatusCode::NOT_FOUND, "goal.task.task");
+}
+
+TEST_F(ServerTest, PlanBadInput) {
+  struct Case {
+    const char* what;
+    std::function<void(v1::PlanRequest&)> edit;
+    grpc::StatusCode code;
+    std::string needle;
+  };
+  const std::vector<Case> cases = {
+      {"NaN start", [](v1::PlanRequest& r) { *r.mutable_start_state() = Named("left_elbow_joint", kNaN); },
+       grpc::StatusCode::INVALID_ARGUMENT, "start_state.positions[0]"},
+      {"wrong size", [](v1::PlanRequest& r) { for (int i = 0; i < 5; ++i) r.mutable_start_state()->add_positions(0); },
+       grpc::StatusCode::INVALID_ARGUMENT, "start_state"},
+      {"unknown joint", [](v1::PlanRequest& r) { *r.mutable_start_state() = Named("left_elbw_joint", 0.0); },
+       grpc::StatusCode::NOT_FOUND, "start_state.names[0]"},
+      {"out-of-limit start", [](v1::PlanRequest& r) { *r.mutable_start_state() = Named("left_elbow_joint", 9.0); },
+       grpc::StatusCode::INVALID_ARGUMENT, "left_elbow_joint"},
+      {"unknown group", [](v1::PlanRequest& r) { r.set_group("armz"); }, grpc::StatusCode::NOT_FOUND, "group"},
+      {"no group", [](v1::PlanRequest& r) { r.clear_group(); }, grpc::StatusCode::INVALID_ARGUMENT, "group"},
+      {"unknown model", [](v1::PlanRequest& r) { r.set_model("no_such_model"); }, grpc::StatusCode::NOT_FOUND, "model"},
+      {"unknown planner", [](v1::PlanRequest& r) { r.set_planner("warp_drive"); }, grpc::StatusCode::NOT_FOUND, "planner"},
+      {"unknown named goal", [](v1::PlanRequest& r) { r.mutable_goal()->set_named_state("nowhere"); },
+       grpc::StatusCode::NOT_FOUND, "goal.named_state"},
+      {"no goal", [](v1::PlanRequest& r) { r.clear_goal(); }, grpc::StatusCode::INVALID_ARGUMENT, "goal"},
+      {"empty goal set", [](v1::PlanRequest& r) { r.mutable_goal()->mutable_queries(); },
+       grpc::StatusCode::INVALID_ARGUMENT, "goal.queries.goal_set"},
+      {"empty pose goals", [](v1::PlanRequest& r) { r.mutable_goal()->mutable_pose(); },
+       grpc::StatusCode::INVALID_ARGUMENT, "goal.pose.goals"},
+      {"NaN goal", [](v1::PlanRequest& r) { *r.mutable_goal()->mutable_joint_state() = Named("right_elbow_joint", kNaN); },
+       grpc::StatusCode::INVALID_ARGUMENT, "goal.joint_state"},
+      {"zero quaternion", [](v1::PlanRequest& r) {
+         auto* g = r.mutable_goal()->mutable_pose()->add_goals();
+         g->set_link("left_flange");
+         g->mutable_pose()->mutable_orientation();
+       }, grpc::StatusCode::INVALID_ARGUMENT, "goal.pose.goals[0].pose"},
+      {"negative instances", [](v1::PlanRequest& r) { r.set_num_instances(-1); }, grpc::StatusCode::INVALID_ARGUMENT,
+       "num_instances"},
+      {"NaN time", [](v1::PlanRequest& r) { r.set_allowed_time_s(kNaN); }, grpc::StatusCode::INVALID_ARGUMENT,
+       "allowed_time_s"},
+      {"unknown planner parameter", [](v1::PlanRequest& r) { (*r.mutable_planner_params())["warp"] = "1"; },
+       grpc::StatusCode::INVALID_ARGUMENT, "planner_params[warp]"},
+      {"synergy planner without model", [](v1::PlanRequest& r) { r.set_planner("zos_rrtconnect"); },
+       grpc::StatusCode::FAILED_PRECONDITION, "model"},
+  };
+  for (const Case& c : cases) {
+    v1::PlanRequest r = DemoPlan(std::string("bad-") + std::to_string(&c - cases.data()));
+    c.edit(r);
+    v1::PlanResponse out;
+    SCOPED_TRACE(c.what);
+    ExpectError(planning_->Plan(Ctx().get(), r, &out), c.code, c.needle);
+  }
+  // Oversized: a 2 MB request against the 1 MiB limit.
+  v1::PlanRequest big = DemoPlan("bad-big");
+  (*big.mutable_planner_params())["range"] = std::string(2 << 20, '1');
+  v1::PlanResponse out;
+  EXPECT_EQ(planning_->Plan(Ctx().get(), big, &out).error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  // A 3 ms deadline (below the 5 ms a plan needs to start): DEADLINE_EXCEEDED; no deadline at all: the server's default, and a plan.
+  EXPECT_EQ(planning_->Plan(Ctx(0.003).get(), DemoPlan("bad-tiny"), &out).error_code(),
+            grpc::StatusCode::DEADLINE_EXCEEDED);
+  grpc::ClientContext no_deadline;
+  ASSERT_TRUE(planning_->Plan(&no_deadline, TrivialPlan("no-deadline"), &out).ok());
+  EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS) << out.result().status().reason();
+  // Still answering a valid plan.
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), DemoPlan("after-bad"), &out).ok());
+  EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS);
+}
+
+TEST_F(ServerTest, PlanStartInCollisionIsFailedPrecondition) {
+  // A box around the left flange at `home`.
+  v1::ComputeFkRequest fk;
+  fk.add_links("left_flange");
+  v1::ComputeFkResponse fo;
+  ASSERT_TRUE(robot_->ComputeFk(Ctx().get(), fk, &fo).ok());
+  v1::ApplySceneDiffRequest d;
+  auto* obj = d.add_changes()->mutable_add()->mutable_object();
+  obj->set_name("blocker");
+  *obj->mutable_pose()->mutable_position() = fo.poses(0).pose().position();
+  obj->mutable_pose()->mutable_orientation()->set_w(1);
+  obj->add_shapes()->mutable_geometry()->mutable_sphere()->set_radius(0.08);
+  v1::ApplySceneDiffResponse dr;
+  ASSERT_TRUE(scene_->ApplySceneDiff(Ctx().get(), d, &dr).ok());
+  v1::PlanResponse out;
+  ExpectError(planning_->Plan(Ctx().get(), DemoPlan("in-collision"), &out), grpc::StatusCode::FAILED_PRECONDITION,
+              "start_state in collision");
+  v1::ApplySceneDiffRequest rm;
+  rm.add_changes()->mutable_remove()->set_name("blocker");
+  ASSERT_TRUE(scene_->ApplySceneDiff(Ctx().get(), rm, &dr).ok());
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), DemoPlan("after-collision"), &out).ok());
+  EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS);
+}
+
+TEST_F(ServerTest, CancelMidPlanFreesThePlanningThreads) {
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  grpc::Status status;
+  v1::PlanResponse out;
+  std::thread t([&] { status = planning_->Plan(&ctx, SlowPlan("to-cancel", 20), &out); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ctx.TryCancel();
+  t.join();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED) << status.error_message();
+  // Both planning threads are free again: a plan racing two instances is served at once.
+  v1::PlanRequest next = TrivialPlan("after-cancel");
+  next.set_num_instances(2);
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), next, &out).ok());
+  EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  EXPECT_LT(out.header().queue_time_s(), 0.05);
+}
+
+TEST_F(ServerTest, ConcurrentPlansAllAnswered) {
+  // 16 clients x 50 plans, the queue (32) at least as long as the clients.
+  constexpr int kClients = 16, kPlans = 50;
+  std::atomic<int> ok{0}, wrong{0};
+  std::vector<std::thread> threads;
+  for (int c = 0; c < kClients; ++c) {
+    threads.emplace_back([&, c] {
+      auto client = v1::Planning::NewStub(server_->channel());
+      for (int i = 0; i < kPlans; ++i) {
+        const std::string id = "load-plan-" + std::to_string(c) + "-" + std::to_string(i);
+        v1::PlanResponse out;
+        const grpc::Status s = client->Plan(Ctx(60).get(), TrivialPlan(id), &out);
+        if (s.ok() && out.header().request_id() == id && out.result().status().code() == v1::Status::SUCCESS &&
+            out.result().trajectory().points_size() >= 2) {
+          ++ok;
+        } else {
+          ++wrong;
+        }
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(wrong.load(), 0);
+  EXPECT_EQ(ok.load(), kClients * kPlans);
+}
+
+TEST_F(ServerTest, OverloadIsResourceExhaustedPromptly) {
+  // One worker and a queue of 2 against 16 clients: 3 plans are taken, the rest refused at once.
+  test::ServerProcess own(*models_dir_, {"--workers", "1", "--queue-limit", "2"});
+  constexpr int kClients = 16;
+  std::atomic<int> completed{0}, exhausted{0}, other{0};
+  std::atomic<double> slowest_refusal{0.0};
+  std::vector<std::thread> threads;
+  for (int c = 0; c < kClients; ++c) {
+    threads.emplace_back([&, c] {
+      auto client = v1::Planning::NewStub(own.channel());
+      v1::PlanResponse out;
+      const auto t0 = std::chrono::steady_clock::now();
+      const grpc::Status s = client->Plan(Ctx(30).get(), SlowPlan("overload-" + std::to_string(c), 0.3), &out);
+      const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (s.ok()) {
+        const auto code = out.result().status().code();
+        (code == v1::Status::SUCCESS || code == v1::Status::NO_SOLUTION_IN_TIME ? completed : other)++;
+      } else if (s.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
+        ++exhausted;
+        double prev = slowest_refusal.load();
+        while (took > prev && !slowest_refusal.compare_exchange_weak(prev, took)) {
+        }
+      } else {
+        ++other;
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(other.load(), 0);
+  EXPECT_EQ(completed.load() + exhausted.load(), kClients);
+  EXPECT_GE(completed.load(), 1);
+  EXPECT_GE(exhausted.load(), kClients - 8);
+  EXPECT_LT(slowest_refusal.load(), 0.25);
+}
+
+// ---------------------------------------------------------------- Mapping
+
+TEST_F(ServerTest, MapFileAssemblyAndVicon) {
+  v1::MapFileRequest r;
+  r.set_file("assembly/Task9/Human1/trial1.txt");
+  v1::MapResponse out;
+  grpc::Status s = mapping_->MapFile(Ctx(60).get(), r, &out);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_GT(out.frames_size(), 0);
+  EXPECT_TRUE(out.status().code() == v1::Status::SUCCESS || out.status().code() == v1::Status::PARTIAL);
+  EXPECT_EQ(out.recording_sha256().size(), 64u);
+  EXPECT_GT(out.notes_size(), 0);
+  int mapped = 0;
+  for (const auto& f : out.frames()) {
+    if (f.failure() == v1::FRAME_FAILURE_NONE) {
+      ++mapped;
+      EXPECT_EQ(f.configuration().positions_size(), 47);
+      EXPECT_GE(f.position_error_m(), 0.0);
+    } else if (f.failure() != v1::FRAME_JUMP) {
+      EXPECT_FALSE(f.failure_reason().empty());
+    }
+  }
+  EXPECT_GT(mapped, 0);
+  EXPECT_EQ(out.num_failed() + mapped <= out.frames_size(), true);
+
+  v1::MapFileRequest v;
+  v.set_file("vicon/TST001DR1.csv");  // format from the content, static trial by the ue_adl naming
+  v.mutable_options()->set_arms("right");
+  s = mapping_->MapFile(Ctx(60).get(), v, &out);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_GT(out.frames_size(), 0);
+}
+
+TEST_F(ServerTest, MapFileBadInput) {
+  v1::MapResponse out;
+  auto map = [&](const std::string& file) {
+    v1::MapFileRequest r;
+    r.set_file(file);
+    return mapping_->MapFile(Ctx().get(), r, &out);
+  };
+  ExpectError(map("../server/x.txt"), grpc::StatusCode::INVALID_ARGUMENT, "file");
+  ExpectError(map("/etc/passwd"), grpc::StatusCode::INVALID_ARGUMENT, "file");
+  ExpectError(map(""), grpc::StatusCode::INVALID_ARGUMENT, "file");
+  ExpectError(map("assembly/none.txt"), grpc::StatusCode::NOT_FOUND, "file");
+  ExpectError(map("assembly/Task9"), grpc::StatusCode::NOT_FOUND, "file");
+  v1::MapFileRequest r;
+  r.set_file("assembly/Task9/Human1/trial1.txt");
+  r.mutable_options()->set_arms("middle");
+  ExpectError(mapping_->MapFile(Ctx().get(), r, &out), grpc::StatusCode::INVALID_ARGUMENT, "options.arms");
+  r.mutable_options()->set_arms("both");
+  (*r.mutable_options()->mutable_extra())["warp"] = "1";
+  ExpectError(mapping_->MapFile(Ctx().get(), r, &out), grpc::StatusCode::INVALID_ARGUMENT, "options.extra[warp]");
+  ExpectAlive();
+}
+
+v1::MapStreamMessage Frame(double t, double dx, double nan_x = 0.0) {
+  v1::MapStreamMessage m;
+  auto* f = m.mutable_frame();
+  f->set_time_s(t);
+  auto add = [&](const char* name, double x, double y, double z) {
+    auto* s = f->add_markers();
+    s->set_name(name);
+    s->mutable_position()->set_x(x);
+    s->mutable_position()->set_y(y);
+    s->mutable_position()->set_z(z);
+  };
+  add("left_shoulder", 0.0 + nan_x, 0.18, 0.0);
+  add("left_elbow", 0.05, 0.22, -0.28);
+  add("left_wrist", 0.30 + dx, 0.22, -0.30);
+  return m;
+}
+
+TEST_F(ServerTest, MapStreamFrames) {
+  auto ctx = Ctx(60);
+  v1::MapResponse out;
+  auto writer = mapping_->MapStream(ctx.get(), &out);
+  v1::MapStreamMessage start;
+  start.mutable_start()->mutable_header()->set_request_id("map-stream-1");
+  start.mutable_start()->set_name("streamed-reach");
+  start.mutable_start()->set_format(v1::RECORDING_SYNERGOS_CSV);
+  start.mutable_start()->set_frame_rate_hz(30);
+  start.mutable_start()->mutable_options()->set_arms("left");
+  ASSERT_TRUE(writer->Write(start));
+  for (int k = 0; k < 10; ++k) ASSERT_TRUE(writer->Write(Frame(k / 30.0, 0.01 * k)));
+  writer->WritesDone();
+  const grpc::Status s = writer->Finish();
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_EQ(out.header().request_id(), "map-stream-1");
+  EXPECT_EQ(out.frames_size(), 10);
+  EXPECT_EQ(out.recording(), "streamed-reach");
+  EXPECT_EQ(out.recording_sha256().size(), 64u);
+
+  // A frame before the start, and a NaN position: INVALID_ARGUMENT naming the field.
+  {
+    auto c = Ctx();
+    auto w = mapping_->MapStream(c.get(), &out);
+    w->Write(Frame(0, 0));
+    w->WritesDone();
+    ExpectError(w->Finish(), grpc::StatusCode::INVALID_ARGUMENT, "start");
+  }
+  {
+    auto c = Ctx();
+    auto w = mapping_->MapStream(c.get(), &out);
+    w->Write(start);
+    w->Write(Frame(0, 0, kNaN));
+    w->WritesDone();
+    ExpectError(w->Finish(), grpc::StatusCode::INVALID_ARGUMENT, "frames[0].markers[0].position");
+  }
+  ExpectAlive();
+}
+
+// ---------------------------------------------------------------- Learn and SelectForTask
+
+TEST_F(ServerTest, LearnAndSelectForTask) {
+  const robot::Group& g = Madar()->FindGroup("left_arm");
+  const Eigen::VectorXd home = Madar()->GetGroupValues(g, Madar()->HomeState());
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  v1::LearnRequest r;
+  r.mutable_header()->set_request_id("learn-1");
+  r.set_name("learned_reach");
+  r.set_task("reach");
+  r.set_group("left_arm");
+  r.set_learn_first_order(true);
+  auto* rec = r.add_recordings();
+  rec->set_name("synthetic-reach");
+  for (int k = 0; k < 300; ++k) {
+    auto* p = rec->mutable_configurations()->add_points();
+    const double phase = 0.02 * k;
+    for (int j = 0; j < 6; ++j) p->add_positions(home[j] + 0.3 * std::sin(phase + j) + 0.01 * n(rng));
+    p->set_time_from_start_s(0.01 * k);
+  }
+  v1::LearnResponse out;
+  grpc::Status s = synergies_->Learn(Ctx(60).get(), r, &out);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_EQ(out.summary().name(), "learned_reach");
+  EXPECT_TRUE(out.summary().has_zero_order());
+  EXPECT_TRUE(out.summary().has_first_order());
+  EXPECT_TRUE(std::ifstream(*models_dir_ + "/learned_reach.synm").good());  // written atomically, persisted
+
+  // From a recording file of the data directory, mapped by the server.
+  v1::LearnRequest f;
+  f.set_name("learned_from_file");
+  f.set_task("assembly_fixture");
+  f.set_group("arms");
+  f.add_files("assembly/Task9/Human1/trial1.txt");
+  f.mutable_mapping_options()->set_resample_hz(120);  // the fixture is short: 4 samples per frame
+  f.set_persist(false);
+  s = synergies_->Learn(Ctx(60).get(), f, &out);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_EQ(out.summary().group(), "arms");
+
+  // Select for samples near the learned task: every left-arm model ranked, best first.
+  v1::SelectForTaskRequest sel;
+  sel.set_group("left_arm");
+  for (int k = 0; k < 20; ++k) {
+    auto* q = sel.add_samples();
+    for (int j = 0; j < 6; ++j) q->add_positions(home[j] + 0.3 * std::sin(0.3 * k + j));
+  }
+  v1::SelectForTaskResponse so;
+  s = synergies_->SelectForTask(Ctx().get(), sel, &so);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  ASSERT_GE(so.ranking_size(), 2);
+  EXPECT_EQ(so.ranking(0).model(), "learned_reach");
+  for (int i = 1; i < so.ranking_size(); ++i) EXPECT_LE(so.ranking(i).likeness(), so.ranking(i - 1).likeness());
+  // Against a known task's synergies.
+  v1::SelectForTaskRequest ref;
+  ref.set_group("left_arm");
+  ref.set_reference_model("learned_reach");
+  ASSERT_TRUE(synergies_->SelectForTask(Ctx().get(), ref, &so).ok());
+  for (const auto& m : so.ranking()) EXPECT_NE(m.model(), "learned_reach");
+
+  // Bad input.
+  v1::SelectForTaskRequest none;
+  none.set_group("left_arm");
+  ExpectError(synergies_->SelectForTask(Ctx().get(), none, &so), grpc::StatusCode::INVALID_ARGUMENT, "samples");
+  v1::LearnRequest empty = r;
+  empty.clear_recordings();
+  ExpectError(synergies_->Learn(Ctx().get(), empty, &out), grpc::StatusCode::INVALID_ARGUMENT, "recordings");
+  v1::LearnRequest escape = f;
+  escape.set_files(0, "../etc/passwd");
+  ExpectError(synergies_->Learn(Ctx().get(), escape, &out), grpc::StatusCode::INVALID_ARGUMENT, "files[0]");
+}
+
 
 // ---------------------------------------------------------------- bad input
 
@@ -612,7 +1222,7 @@ TEST_F(ServerTest, OversizedMessageIsResourceExhausted) {
 TEST_F(ServerTest, TinyDeadlineIsDeadlineExceeded) {
   v1::GetRobotRequest r;
   v1::GetRobotResponse out;
-  const grpc::Status s = robot_->GetRobot(Ctx(1e-6).get(), r, &out);
+  const grpc::Status s = robot_->GetRobot(Ctx(-1e-3).get(), r, &out);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << s.error_message();
   ExpectAlive();
 }

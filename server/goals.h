@@ -1,0 +1,65 @@
+#pragma once
+// Goal and start sets of a Plan call in group configurations (docs/server.md, "Planning"): hand
+// poses through the closed-form UR5 inverse kinematics (core/ik), and the start and goal sets of a
+// task file (core/tasks) drawn as flange targets and turned into configurations the same way.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/robot/robot_model.h"
+#include "core/scene/scene.h"
+#include "core/tasks/task.h"
+
+namespace synergos::server {
+
+/// The UR5 arms whose six coordinates `group` contains: "left", "right" or both, in that order.
+std::vector<std::string> GroupArms(const robot::RobotModel& robot, const robot::Group& group);
+
+/// The arm ("left" or "right") whose flange carries `link` (the flange itself, the palm, fingers).
+/// @throws NotFound naming `field` for an unknown link; InvalidArgument naming `field` for a link
+///         no flange carries.
+std::string ArmOfLink(const robot::RobotModel& robot, const std::string& link, const std::string& field);
+
+/// A wanted flange pose (world) of one arm.
+struct FlangeTarget {
+  std::string side;  ///< "left" or "right"
+  Eigen::Isometry3d world_flange = Eigen::Isometry3d::Identity();
+};
+
+/// Full states reaching every target: `state` with each targeted arm's joints replaced by an IK
+/// solution within the limits (other coordinates, the base among them, as in `state`). All
+/// combinations of the arms' solutions, nearest to `state` first, at most `max_results`. Empty
+/// when an arm cannot reach its target; `reason` (when not null) then says which and why.
+std::vector<Eigen::VectorXd> SolveFlangeTargets(const robot::RobotModelPtr& robot, const std::vector<FlangeTarget>& targets,
+                                                const Eigen::VectorXd& state, std::size_t max_results,
+                                                std::string* reason);
+
+/// World pose of `link` wanted at `pose` (in `frame`: "world" or empty, a scene frame, or a scene
+/// object) turned into the flange's world pose, with the flange -> link transform taken at `state`.
+/// @throws NotFound naming `field` for an unknown frame.
+FlangeTarget FlangeTargetOfLink(const robot::RobotModelPtr& robot, const scene::Scene& scene, const std::string& link,
+                                const Eigen::Isometry3d& pose, const std::string& frame, const Eigen::VectorXd& state,
+                                const std::string& field);
+
+/// The start and goal sets of a task, as group configurations over `state`: `draws` queries of
+/// SampleTaskPoses (seeded with `seed`), each side's flange target (relative to the robot base,
+/// placed on the base of `state`) solved by IK; a draw whose targets cannot be reached is skipped
+/// for that set. A set without hand targets is `state`'s group values alone.
+struct TaskSets {
+  std::vector<Eigen::VectorXd> start, goal;  ///< group order
+  int draws = 0;
+  int unreachable_start = 0, unreachable_goal = 0;
+  std::string first_reason;  ///< why the first skipped draw was skipped
+};
+TaskSets SampleTaskSets(const robot::RobotModelPtr& robot, const robot::Group& group, const tasks::Task& task,
+                        const Eigen::VectorXd& state, int draws, std::uint64_t seed);
+
+/// Loads `<robots_dir>/<robot>/tasks/<name>.json`. @throws NotFound naming `field`; InvalidArgument
+/// for a malformed name (anything but [A-Za-z0-9_-]).
+tasks::Task LoadNamedTask(const std::string& robots_dir, const std::string& robot, const std::string& name,
+                          const std::string& field);
+
+}  // namespace synergos::server

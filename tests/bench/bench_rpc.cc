@@ -1,0 +1,232 @@
+// synergos-bench rpc: the cost of the gRPC layer of synergosd on loopback. Starts the real server
+// on a free loopback port, then measures, in this process:
+//   - a 64-byte unary baseline call (Scene.GetSceneVersion): latency p50 / p99;
+//   - a trivial plan (left arm, elbow +0.05 rad, RRTConnect, one instance): end-to-end latency and
+//     its overhead = end-to-end minus the core time the response reports (metrics.planning_time_s),
+//     p50 / p99, and the overhead's ratio to the baseline call;
+//   - Plan throughput of the demonstration plan (arms, home -> ready, RRTConnect, one instance per
+//     plan) with 1, 2, 8 and 32 concurrent clients, and each level's ratio to one client.
+// Options: --calls N (baseline and trivial plans, default 2000 / 500), --plans N (per throughput
+// level, default 64).
+
+#include <grpcpp/grpcpp.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "synergos/v1/planning.grpc.pb.h"
+#include "synergos/v1/scene.grpc.pb.h"
+#include "tests/bench/bench.h"
+
+namespace {
+
+namespace v1 = synergos::v1;
+using Clock = std::chrono::steady_clock;
+
+class Server {
+ public:
+  Server() {
+    char dir[] = "/tmp/synergos-bench-rpc-XXXXXX";
+    if (::mkdtemp(dir) == nullptr) throw std::runtime_error("mkdtemp failed");
+    dir_ = dir;
+    const std::string port_file = dir_ + "/port";
+    std::vector<std::string> args = {SYNERGOSD_PATH, "--listen", "127.0.0.1:0", "--port-file", port_file,
+                                     "--models-dir", dir_, "--log-level", "warn", "--queue-limit", "128"};
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      std::vector<char*> argv;
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    const auto deadline = Clock::now() + std::chrono::seconds(60);
+    while (port_ == 0) {
+      if (Clock::now() > deadline) throw std::runtime_error("synergosd did not start");
+      std::ifstream in(port_file);
+      in >> port_;
+      if (port_ == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  ~Server() {
+    ::kill(pid_, SIGTERM);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    std::system(("rm -rf '" + dir_ + "'").c_str());
+  }
+  std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
+
+ private:
+  std::string dir_;
+  pid_t pid_ = -1;
+  int port_ = 0;
+};
+
+void Deadline(grpc::ClientContext& ctx, double s) {
+  ctx.set_deadline(std::chrono::system_clock::now() +
+                   std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(s)));
+}
+
+double Percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
+  return v[i];
+}
+
+v1::PlanRequest TrivialPlan(double home_elbow) {
+  v1::PlanRequest r;
+  r.set_group("left_arm");
+  auto* js = r.mutable_goal()->mutable_joint_state();
+  js->add_names("left_elbow_joint");
+  js->add_positions(home_elbow + 0.05);
+  r.set_planner("rrtconnect");
+  r.set_model("none");
+  r.set_num_instances(1);
+  r.set_seed(7);
+  r.set_simplify(false);
+  return r;
+}
+
+v1::PlanRequest DemoPlan() {
+  v1::PlanRequest r;
+  r.set_group("arms");
+  r.mutable_goal()->set_named_state("ready");
+  r.set_planner("rrtconnect");
+  r.set_model("none");
+  r.set_num_instances(1);
+  r.set_allowed_time_s(10);
+  return r;
+}
+
+int RunRpcBench(const std::vector<std::string>& args) {
+  int calls = 2000, plan_calls = 500, plans = 64;
+  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
+    if (args[i] == "--calls") {
+      calls = std::max(10, std::atoi(args[i + 1].c_str()));
+      plan_calls = std::max(10, calls / 4);
+    }
+    if (args[i] == "--plans") plans = std::max(4, std::atoi(args[i + 1].c_str()));
+  }
+  Server server;
+  auto channel = grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials());
+  auto scene = v1::Scene::NewStub(channel);
+  auto planning = v1::Planning::NewStub(channel);
+  {  // ready
+    const auto deadline = Clock::now() + std::chrono::seconds(60);
+    for (;;) {
+      grpc::ClientContext ctx;
+      Deadline(ctx, 2);
+      v1::GetSceneVersionResponse out;
+      if (scene->GetSceneVersion(&ctx, v1::GetSceneVersionRequest(), &out).ok()) break;
+      if (Clock::now() > deadline) {
+        std::fprintf(stderr, "rpc: synergosd never answered\n");
+        return 1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+
+  // Baseline: a small unary call.
+  v1::GetSceneVersionRequest small;
+  small.mutable_header()->set_request_id("bench-baseline-0000000000000000000000000000000000000");
+  std::printf("baseline request %zu bytes\n", small.ByteSizeLong());
+  std::vector<double> base;
+  for (int i = 0; i < calls + 100; ++i) {
+    grpc::ClientContext ctx;
+    Deadline(ctx, 5);
+    v1::GetSceneVersionResponse out;
+    const auto t0 = Clock::now();
+    if (!scene->GetSceneVersion(&ctx, small, &out).ok()) return 1;
+    if (i >= 100) base.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+
+  // The trivial plan. The home elbow value: the first plan's start.
+  double elbow = 0.0;
+  {
+    v1::PlanRequest probe = TrivialPlan(0.0);
+    probe.mutable_goal()->set_named_state("home");
+    grpc::ClientContext ctx;
+    Deadline(ctx, 10);
+    v1::PlanResponse out;
+    if (!planning->Plan(&ctx, probe, &out).ok() || out.result().trajectory().points_size() == 0) return 1;
+    elbow = out.result().trajectory().points(0).positions(2);  // left_arm order: pan, lift, elbow, ...
+  }
+  const v1::PlanRequest trivial = TrivialPlan(elbow);
+  std::vector<double> e2e, overhead;
+  int failed = 0;
+  for (int i = 0; i < plan_calls + 20; ++i) {
+    grpc::ClientContext ctx;
+    Deadline(ctx, 10);
+    v1::PlanResponse out;
+    const auto t0 = Clock::now();
+    const grpc::Status s = planning->Plan(&ctx, trivial, &out);
+    const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!s.ok() || out.result().status().code() != v1::Status::SUCCESS) {
+      ++failed;
+      continue;
+    }
+    if (i < 20) continue;
+    e2e.push_back(t);
+    overhead.push_back(t - out.result().metrics().planning_time_s());
+  }
+  if (e2e.empty()) {
+    std::fprintf(stderr, "rpc: no trivial plan succeeded\n");
+    return 1;
+  }
+  using synergos::bench::Metric;
+  Metric("rpc.baseline_unary_p50", Percentile(base, 0.5) * 1e6, "us");
+  Metric("rpc.baseline_unary_p99", Percentile(base, 0.99) * 1e6, "us");
+  Metric("rpc.trivial_plan_e2e_p50", Percentile(e2e, 0.5) * 1e6, "us");
+  Metric("rpc.trivial_plan_e2e_p99", Percentile(e2e, 0.99) * 1e6, "us");
+  Metric("rpc.trivial_plan_overhead_p50", Percentile(overhead, 0.5) * 1e6, "us");
+  Metric("rpc.trivial_plan_overhead_p99", Percentile(overhead, 0.99) * 1e6, "us");
+  Metric("rpc.overhead_over_baseline_p50", Percentile(overhead, 0.5) / Percentile(base, 0.5), "x");
+  Metric("rpc.trivial_plan_failures", failed);
+
+  // Throughput of the demonstration plan.
+  double one = 0.0;
+  for (int clients : {1, 2, 8, 32}) {
+    std::atomic<int> next{0}, ok{0}, bad{0};
+    const v1::PlanRequest demo = DemoPlan();
+    const auto t0 = Clock::now();
+    std::vector<std::thread> threads;
+    for (int c = 0; c < clients; ++c) {
+      threads.emplace_back([&] {
+        auto client = v1::Planning::NewStub(channel);
+        while (next.fetch_add(1) < plans) {
+          grpc::ClientContext ctx;
+          Deadline(ctx, 60);
+          v1::PlanResponse out;
+          const grpc::Status s = client->Plan(&ctx, demo, &out);
+          (s.ok() && out.result().status().code() == v1::Status::SUCCESS ? ok : bad)++;
+        }
+      });
+    }
+    for (auto& t : threads) t.join();
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double rate = ok.load() / seconds;
+    if (clients == 1) one = rate;
+    const std::string tag = "rpc.demo_plan_throughput_" + std::to_string(clients) + "_clients";
+    Metric(tag, rate, "plans/s");
+    Metric(tag + "_ratio_to_1", one > 0 ? rate / one : 0.0, "x");
+    Metric(tag + "_failures", bad.load());
+  }
+  std::printf("planning threads: %u cores; throughput plans race one instance each on the server's shared pool\n",
+              std::thread::hardware_concurrency());
+  return 0;
+}
+
+}  // namespace
+
+SYNERGOS_BENCH_SUITE("rpc", "synergosd on loopback: unary baseline, trivial-plan overhead p50/p99, Plan throughput",
+                     RunRpcBench);
