@@ -61,7 +61,7 @@ bool HasNote(const Recording& rec, const std::string& part) {
 // fixed, the left wrist at (0.12 + 0.01 k, 0.10, 0.62) and the right at (-0.12 - 0.01 k, 0.10, 0.63)
 // in frame k. Faults: line 4 left wrist nan, line 6 has 17 values, line 9 left wrist 0.4 m off,
 // line 11 repeats line 10, line 14 right elbow nan.
-const char* kAssemblyFixture = "assembly/Task9/Human1/trial1.txt";
+const char* kAssemblyFixture = "assembly/Task9/Human1/synthetic1.txt";
 
 TEST(Assembly, FixtureFaultsAreReportedWithLinesAndRepaired) {
   const Recording rec = ReadAssembly(kFixtures, kAssemblyFixture);
@@ -69,7 +69,7 @@ TEST(Assembly, FixtureFaultsAreReportedWithLinesAndRepaired) {
   ASSERT_EQ(rec.frame_count(), 14u);
   EXPECT_EQ(rec.task, "Task9");
   EXPECT_EQ(rec.subject, "Human1");
-  EXPECT_EQ(rec.trial, "trial1");
+  EXPECT_EQ(rec.trial, "synthetic1");
   EXPECT_EQ(rec.source, kAssemblyFixture);
   EXPECT_EQ(rec.source_sha256.size(), 64u);
   EXPECT_DOUBLE_EQ(rec.rate_hz, 30.0);
