@@ -928,7 +928,7 @@ TEST_F(ServerTest, OverloadIsResourceExhaustedPromptly) {
 
 TEST_F(ServerTest, MapFileAssemblyAndVicon) {
   v1::MapFileRequest r;
-  r.set_file("assembly/Task9/Human1/trial1.txt");
+  r.set_file("assembly/Task9/Human1/synthetic1.txt");
   v1::MapResponse out;
   grpc::Status s = mapping_->MapFile(Ctx(60).get(), r, &out);
   ASSERT_TRUE(s.ok()) << s.error_message();
@@ -970,7 +970,7 @@ TEST_F(ServerTest, MapFileBadInput) {
   ExpectError(map("assembly/none.txt"), grpc::StatusCode::NOT_FOUND, "file");
   ExpectError(map("assembly/Task9"), grpc::StatusCode::NOT_FOUND, "file");
   v1::MapFileRequest r;
-  r.set_file("assembly/Task9/Human1/trial1.txt");
+  r.set_file("assembly/Task9/Human1/synthetic1.txt");
   r.mutable_options()->set_arms("middle");
   ExpectError(mapping_->MapFile(Ctx().get(), r, &out), grpc::StatusCode::INVALID_ARGUMENT, "options.arms");
   r.mutable_options()->set_arms("both");
@@ -1069,7 +1069,7 @@ TEST_F(ServerTest, LearnAndSelectForTask) {
   f.set_name("learned_from_file");
   f.set_task("assembly_fixture");
   f.set_group("arms");
-  f.add_files("assembly/Task9/Human1/trial1.txt");
+  f.add_files("assembly/Task9/Human1/synthetic1.txt");
   f.mutable_mapping_options()->set_resample_hz(120);  // the fixture is short: 4 samples per frame
   f.set_persist(false);
   s = synergies_->Learn(Ctx(60).get(), f, &out);
