@@ -23,9 +23,7 @@ namespace synergos::collision {
 // ---- AllowedCollisions -------------------------------------------------------------------------
 
 AllowedCollisions::AllowedCollisions(const CollisionWorld& world)
-    : world_(&world),
-      n_(static_cast<std::size_t>(world.num_bodies())),
-      matrix_(n_ * n_, 0) {}
+    : world_(&world), n_(static_cast<std::size_t>(world.num_bodies())), matrix_(n_ * n_, 0) {}
 
 void AllowedCollisions::Allow(const std::string& a, const std::string& b) {
   const int ia = world_->FindBody(a);
@@ -60,7 +58,9 @@ inline void Mul(const Affine& a, const Affine& b, Affine& out) {
   out.t += a.t;
 }
 
-inline Eigen::Vector3d Apply(const Affine& a, const Eigen::Vector3d& p) { return a.R * p + a.t; }
+inline Eigen::Vector3d Apply(const Affine& a, const Eigen::Vector3d& p) {
+  return a.R * p + a.t;
+}
 
 inline Affine FromIsometry(const Eigen::Isometry3d& x) {
   Affine a;
@@ -146,8 +146,15 @@ struct CollisionChecker::State {
   std::vector<std::uint64_t> shape_seen;
   std::vector<Eigen::Vector3d> shape_center_world;
   std::vector<int> shape_cluster;
+  std::vector<int> shape_frame;  ///< body_frame of the shape's body
+
   std::vector<Eigen::Vector3d> sub_world;
   std::vector<Eigen::Vector3d> cluster_world;
+  // Chain-group spheres, computed once per query (`query` counts the queries).
+  std::uint64_t query = 0;
+  std::vector<Eigen::Vector3d> group_center;
+  std::vector<double> group_radius;
+  std::vector<std::uint64_t> group_seen;
 
   fcl::CollisionRequestd creq;
   fcl::CollisionResultd cres;
@@ -206,6 +213,7 @@ struct CollisionChecker::State {
   void SetState(const Eigen::VectorXd& state, const char* field) {
     RequireSize(state.size(), nv, field);
     RequireFinite(state, field);
+    ++query;
     if (!have_state) {
       q = state;
       have_state = true;
@@ -314,44 +322,34 @@ struct CollisionChecker::State {
     UpdateClusterWorld(c);
   }
 
-  // Frame of body `b`'s cached local geometry, refreshing its cluster first if needed.
-  int Frame(int b) {
-    const int c = w->bodies[b].cluster;
-    if (cluster_stale[c]) RefreshCluster(c);
-    return body_frame[b];
-  }
-
   const Eigen::Vector3d& BodyCenter(int b) {
     const int c = body_cluster[b];
     if (cluster_stale[c]) RefreshCluster(c);
     return body_world[b];
   }
 
+  // World transform of a shape. Precondition (as for the accessors below): a rooted cluster
+  // carrying it is not stale (a block refreshes its clusters when it is entered); every frame's
+  // pose is current after SetState.
   const Affine& ShapeTf(int s) {
-    const int f = Frame(w->shapes[s].body);
-    const Affine& p = Pose(f);
+    const int f = shape_frame[s];
     if (shape_seen[s] != version[f]) {
-      Mul(p, shape_local[s], shape_world[s]);
+      Mul(pose[f], shape_local[s], shape_world[s]);
       shape_seen[s] = version[f];
     }
     return shape_world[s];
   }
 
   // World centre of a shape's bounding sphere.
-  const Eigen::Vector3d& ShapeCenter(int s) {
-    const int c = shape_cluster[s];
-    if (cluster_stale[c]) RefreshCluster(c);
-    return shape_center_world[s];
-  }
+  const Eigen::Vector3d& ShapeCenter(int s) const { return shape_center_world[s]; }
 
-  // World sphere of a sub-cluster (a singleton's: its body's sphere).
-  const Eigen::Vector3d& SubCenter(int k, double& radius) {
+  // World sphere of a sub-cluster (a singleton's: its body's sphere); its cluster is not stale.
+  const Eigen::Vector3d& SubCenter(int k, double& radius) const {
     const SubRec& sub = w->subs[k];
     if (sub.body >= 0) {
       radius = body_radius[sub.body];
-      return BodyCenter(sub.body);
+      return body_world[sub.body];
     }
-    if (cluster_stale[sub.cluster]) RefreshCluster(sub.cluster);
     radius = sub_radius[k];
     return sub_world[k];
   }
@@ -378,6 +376,13 @@ struct CollisionChecker::State {
         const Eigen::Vector3d local = tf.R.transpose() * (c - tf.t);
         const Eigen::Vector3d excess = (local.cwiseAbs() - shape.half_extents).cwiseMax(0.0);
         if (excess.squaredNorm() >= r * r) continue;
+      } else if (shape.kind == ShapeKind::kCylinder) {
+        const Affine& tf = ShapeTf(s);
+        const Eigen::Vector3d local = tf.R.transpose() * (c - tf.t);
+        const double radial =
+            std::max(0.0, std::sqrt(local.x() * local.x() + local.y() * local.y()) - shape.radius);
+        const double axial = std::max(0.0, std::abs(local.z()) - shape.half_length);
+        if (radial * radial + axial * axial >= r * r) continue;
       }
       out |= std::uint64_t{1} << k;
     }
@@ -400,6 +405,69 @@ struct CollisionChecker::State {
     return (wa - wb).squaredNorm() < r * r;
   }
 
+  // Sphere of a chain group for the current query: about the mean of its clusters' sphere centres,
+  // enclosing them (a rooted cluster whose inner joints moved contributes its reach bound about the
+  // root's origin, so that the sphere does not force a refresh).
+  const Eigen::Vector3d& GroupSphere(int g, double& radius) {
+    if (group_seen[g] != query) {
+      const GroupRec& group = w->groups[g];
+      auto sphere = [&](int c, double& r) -> const Eigen::Vector3d& {
+        const ClusterRec& cl = w->clusters[c];
+        if (cl.root_link < 0) {
+          r = body_radius[cl.body];
+          return body_world[cl.body];
+        }
+        if (cluster_stale[c]) {
+          r = cl.radius;
+          return pose[cl.root_link].t;
+        }
+        r = cluster_radius[c];
+        return cluster_world[c];
+      };
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      double r = 0.0;
+      for (const int c : group.clusters) mean += sphere(c, r);
+      mean /= static_cast<double>(group.clusters.size());
+      double enclosing = 0.0;
+      for (const int c : group.clusters) {
+        const Eigen::Vector3d& center = sphere(c, r);
+        enclosing = std::max(enclosing, (center - mean).norm() + r);
+      }
+      group_center[g] = mean;
+      group_radius[g] = enclosing;
+      group_seen[g] = query;
+    }
+    radius = group_radius[g];
+    return group_center[g];
+  }
+
+  // Whether the two sides of a span (at least one a chain group) may touch: group spheres against
+  // each other, a group's sphere against a singleton's shapes (boxes and cylinders exactly:
+  // NearMask), or against a rooted cluster's sphere. Padded by `pad`.
+  bool SidesMayTouch(const PairSet::Span& span, double pad) {
+    const int ng = static_cast<int>(w->groups.size());
+    int ga = span.side_a;
+    int gb = span.side_b;
+    if (ga >= ng) std::swap(ga, gb);  // ga is a group
+    double ra = 0.0;
+    const Eigen::Vector3d& ca = GroupSphere(ga, ra);
+    if (gb < ng) {
+      double rb = 0.0;
+      const Eigen::Vector3d& cb = GroupSphere(gb, rb);
+      const double r = ra + rb + pad;
+      return (ca - cb).squaredNorm() < r * r;
+    }
+    const int c = gb - ng;
+    const ClusterRec& cl = w->clusters[c];
+    if (cl.root_link < 0) return NearMask(cl.body, LowBits(body_num_shapes[cl.body]), ca, ra + pad) != 0;
+    if (cluster_stale[c]) {
+      const double r = ra + cl.radius + pad;
+      return (Pose(cl.root_link).t - ca).squaredNorm() < r * r;
+    }
+    const double r = ra + cluster_radius[c] + pad;
+    return (cluster_world[c] - ca).squaredNorm() < r * r;
+  }
+
   static void Segment(const Affine& tf, double half, Eigen::Vector3d& p, Eigen::Vector3d& e) {
     const Eigen::Vector3d axis = tf.R.col(2) * half;
     p = tf.t - axis;
@@ -420,15 +488,14 @@ struct CollisionChecker::State {
     return cres.isCollision();
   }
 
-  bool FclCollide(const ShapeRec& a, const Affine& ta, int va, const ShapeRec& b, const Affine& tb,
-                  int vb) {
+  bool FclCollide(const ShapeRec& a, const Affine& ta, int va, const ShapeRec& b, const Affine& tb, int vb) {
     return FclCollide(a, ToIsometry(ta), va, b, ToIsometry(tb), vb);
   }
 
   double FclDistance(const ShapeRec& a, const Affine& ta, const ShapeRec& b, const Affine& tb) {
     dres.clear();
-    return fcl::distance(a.geometry[kExact].get(), ToIsometry(ta), b.geometry[kExact].get(),
-                         ToIsometry(tb), dreq, dres);
+    return fcl::distance(a.geometry[kExact].get(), ToIsometry(ta), b.geometry[kExact].get(), ToIsometry(tb),
+                         dreq, dres);
   }
 
   // Segment of a round shape (sphere or capsule) expressed in the frame `frame`: start p, direction d.
@@ -441,8 +508,8 @@ struct CollisionChecker::State {
 
   // Round shape a (sphere/capsule) against any shape b under margin m: the round side grows by the
   // whole margin, b stays exact. Exact for every b (the offset of a capsule is a capsule).
-  bool RoundCollides(const ShapeRec& a, const Affine& ta, const ShapeRec& b, const Affine& tb,
-                     Margin margin, double m) {
+  bool RoundCollides(const ShapeRec& a, const Affine& ta, const ShapeRec& b, const Affine& tb, Margin margin,
+                     double m) {
     const double r = a.radius + m;
     switch (b.kind) {
       case ShapeKind::kSphere:
@@ -474,8 +541,8 @@ struct CollisionChecker::State {
         }
         if (h >= b.radius) {
           const double hi = h - b.radius;
-          if (SegmentSegmentDistanceSquared(p, e, Eigen::Vector3d(0, 0, -hi),
-                                            Eigen::Vector3d(0, 0, hi)) < rr * rr) {
+          if (SegmentSegmentDistanceSquared(p, e, Eigen::Vector3d(0, 0, -hi), Eigen::Vector3d(0, 0, hi)) <
+              rr * rr) {
             return true;
           }
         }
@@ -520,8 +587,8 @@ struct CollisionChecker::State {
         // Separating axes of the grown shapes: a rejection that spares most FCL calls.
         const Affine& tbox = box_a ? ta : tb;
         const Affine& tcyl = box_a ? tb : ta;
-        if (BoxCylinderSeparated(grown, tbox.R, tbox.t, tcyl.R.col(2), cyl.radius + g,
-                                 cyl.half_length + g, tcyl.t)) {
+        if (BoxCylinderSeparated(grown, tbox.R, tbox.t, tcyl.R.col(2), cyl.radius + g, cyl.half_length + g,
+                                 tcyl.t)) {
           return false;
         }
       } else {
@@ -530,8 +597,8 @@ struct CollisionChecker::State {
         Segment(tb, b.half_length + g, pb, eb);
         const double rr = a.radius + b.radius + 2.0 * g;
         if (SegmentSegmentDistanceSquared(pa, ea, pb, eb) >= rr * rr) return false;
-        if (CylindersSeparated(ta.R.col(2), a.radius + g, a.half_length + g, ta.t, tb.R.col(2),
-                               b.radius + g, b.half_length + g, tb.t)) {
+        if (CylindersSeparated(ta.R.col(2), a.radius + g, a.half_length + g, ta.t, tb.R.col(2), b.radius + g,
+                               b.half_length + g, tb.t)) {
           return false;
         }
       }
@@ -584,8 +651,8 @@ struct CollisionChecker::State {
         Eigen::Vector3d pa, ea, pb, eb;
         Segment(*ta, a->half_length, pa, ea);
         Segment(*tb, b->half_length, pb, eb);
-        return std::max(0.0, std::sqrt(SegmentSegmentDistanceSquared(pa, ea, pb, eb)) - a->radius -
-                                 b->radius);
+        return std::max(0.0,
+                        std::sqrt(SegmentSegmentDistanceSquared(pa, ea, pb, eb)) - a->radius - b->radius);
       }
       if (b->kind == ShapeKind::kBox || b->kind == ShapeKind::kCylinder) {
         Eigen::Vector3d p, d;
@@ -625,8 +692,7 @@ struct CollisionChecker::State {
           const int other = use_i ? j : i;
           const Affine& tf = ShapeTf(box);
           const Eigen::Vector3d local = tf.R.transpose() * (ShapeCenter(other) - tf.t);
-          const Eigen::Vector3d excess =
-              (local.cwiseAbs() - w->shapes[box].half_extents).cwiseMax(0.0);
+          const Eigen::Vector3d excess = (local.cwiseAbs() - w->shapes[box].half_extents).cwiseMax(0.0);
           const double r = w->shapes[other].sphere_radius + pad;
           if (excess.squaredNorm() >= r * r) continue;
         }
@@ -641,21 +707,17 @@ struct CollisionChecker::State {
     const BodyRec& B = w->bodies[b];
     for (int i = A.first_shape; i < A.first_shape + A.num_shapes; ++i) {
       const int ca = A.carrier;
-      const Eigen::Isometry3d ta =
-          ca < 0 ? w->shapes[i].local : ToIsometry(Pose(ca)) * w->shapes[i].local;
+      const Eigen::Isometry3d ta = ca < 0 ? w->shapes[i].local : ToIsometry(Pose(ca)) * w->shapes[i].local;
       for (int j = B.first_shape; j < B.first_shape + B.num_shapes; ++j) {
         const int cb = B.carrier;
-        const Eigen::Isometry3d tb =
-            cb < 0 ? w->shapes[j].local : ToIsometry(Pose(cb)) * w->shapes[j].local;
+        const Eigen::Isometry3d tb = cb < 0 ? w->shapes[j].local : ToIsometry(Pose(cb)) * w->shapes[j].local;
         if (ShapesCollidePlainFcl(i, j, margin, ta, tb)) return true;
       }
     }
     return false;
   }
 
-  static std::uint64_t LowBits(int n) {
-    return n >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1;
-  }
+  static std::uint64_t LowBits(int n) { return n >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1; }
 
   // The core loop: cluster spheres, sub-cluster spheres, body spheres, then BodiesCollide. A block
   // between a singleton body and a rooted cluster tests the body's shapes one by one (boxes as
@@ -669,66 +731,72 @@ struct CollisionChecker::State {
       if (BodiesCollide(a, b, margin, pad)) return on_hit(a, b);
       return true;
     };
-    for (const PairSet::Block& bl : set.blocks) {
-      if (bl.single) {  // one pair of two singleton clusters: the body spheres are the clusters'
-        const int k = set.subs[bl.sub_begin].begin;
-        const int a = set.pairs[k].first;
-        const int b = set.pairs[k].second;
-        const double r = body_radius[a] + body_radius[b] + pad;
-        if ((BodyCenter(a) - BodyCenter(b)).squaredNorm() >= r * r) continue;
-        if (!pair(a, b)) return;
-        continue;
-      }
-      const ClusterRec& ca = w->clusters[bl.cluster_a];
-      const ClusterRec& cb = w->clusters[bl.cluster_b];
-      if (ca.root_link < 0 || cb.root_link < 0) {
-        const int x = ca.root_link < 0 ? ca.body : cb.body;
-        const int c = ca.root_link < 0 ? bl.cluster_b : bl.cluster_a;
-        const bool x_first = ca.root_link < 0;
-        if (cluster_stale[c]) {
-          const double r = w->clusters[c].radius + body_radius[x] + pad;
-          if ((Pose(w->clusters[c].root_link).t - BodyCenter(x)).squaredNorm() >= r * r) continue;
-        }
-        const Eigen::Vector3d& cc = ClusterCenter(c);
-        const std::uint64_t mask = NearMask(x, LowBits(body_num_shapes[x]), cc, cluster_radius[c] + pad);
-        if (mask == 0) continue;
-        for (int sb = bl.sub_begin; sb < bl.sub_end; ++sb) {
-          const PairSet::SubBlock& sub = set.subs[sb];
-          double rk = 0.0;
-          const Eigen::Vector3d& ck = SubCenter(x_first ? sub.sub_b : sub.sub_a, rk);
-          const std::uint64_t mk = NearMask(x, mask, ck, rk + pad);
-          if (mk == 0) continue;
-          for (int k = sub.begin; k < sub.end; ++k) {
-            const int a = set.pairs[k].first;
-            const int b = set.pairs[k].second;
-            const int other = a == x ? b : a;
-            const std::uint64_t mb = NearMask(x, mk, BodyCenter(other), body_radius[other] + pad);
-            if (mb == 0) continue;
-            if (allowed != nullptr && allowed->IsAllowed(a, b)) continue;
-            if (BodiesCollide(x, other, margin, pad, mb) && !on_hit(a, b)) return;
-          }
-        }
-        continue;
-      }
-      if (bl.cluster_a != bl.cluster_b && !ClustersMayTouch(bl.cluster_a, bl.cluster_b, pad)) {
-        continue;
-      }
-      for (int sb = bl.sub_begin; sb < bl.sub_end; ++sb) {
-        const PairSet::SubBlock& sub = set.subs[sb];
-        if (sub.sub_a != sub.sub_b) {
-          double ra = 0.0;
-          double rb = 0.0;
-          const Eigen::Vector3d& ca = SubCenter(sub.sub_a, ra);
-          const Eigen::Vector3d& cb = SubCenter(sub.sub_b, rb);
-          const double r = ra + rb + pad;
-          if ((ca - cb).squaredNorm() >= r * r) continue;
-        }
-        for (int k = sub.begin; k < sub.end; ++k) {
+    for (const PairSet::Span& span : set.spans) {
+      if (span.test && !SidesMayTouch(span, pad)) continue;
+      for (int bi = span.block_begin; bi < span.block_end; ++bi) {
+        const PairSet::Block& bl = set.blocks[bi];
+        if (bl.single) {  // one pair of two singleton clusters: the body spheres are the clusters'
+          const int k = set.subs[bl.sub_begin].begin;
           const int a = set.pairs[k].first;
           const int b = set.pairs[k].second;
           const double r = body_radius[a] + body_radius[b] + pad;
-          if ((BodyCenter(a) - BodyCenter(b)).squaredNorm() >= r * r) continue;
+          if ((body_world[a] - body_world[b]).squaredNorm() >= r * r) continue;
           if (!pair(a, b)) return;
+          continue;
+        }
+        const ClusterRec& ca = w->clusters[bl.cluster_a];
+        const ClusterRec& cb = w->clusters[bl.cluster_b];
+        if (ca.root_link < 0 || cb.root_link < 0) {
+          const int x = ca.root_link < 0 ? ca.body : cb.body;
+          const int c = ca.root_link < 0 ? bl.cluster_b : bl.cluster_a;
+          const bool x_first = ca.root_link < 0;
+          if (cluster_stale[c]) {
+            const double r = w->clusters[c].radius + body_radius[x] + pad;
+            if ((pose[w->clusters[c].root_link].t - body_world[x]).squaredNorm() >= r * r) continue;
+          }
+          const Eigen::Vector3d& cc = ClusterCenter(c);
+          const std::uint64_t mask = NearMask(x, LowBits(body_num_shapes[x]), cc, cluster_radius[c] + pad);
+          if (mask == 0) continue;
+          for (int sb = bl.sub_begin; sb < bl.sub_end; ++sb) {
+            const PairSet::SubBlock& sub = set.subs[sb];
+            double rk = 0.0;
+            const Eigen::Vector3d& ck = SubCenter(x_first ? sub.sub_b : sub.sub_a, rk);
+            const std::uint64_t mk = NearMask(x, mask, ck, rk + pad);
+            if (mk == 0) continue;
+            for (int k = sub.begin; k < sub.end; ++k) {
+              const int a = set.pairs[k].first;
+              const int b = set.pairs[k].second;
+              const int other = a == x ? b : a;
+              const std::uint64_t mb = NearMask(x, mk, body_world[other], body_radius[other] + pad);
+              if (mb == 0) continue;
+              if (allowed != nullptr && allowed->IsAllowed(a, b)) continue;
+              if (BodiesCollide(x, other, margin, pad, mb) && !on_hit(a, b)) return;
+            }
+          }
+          continue;
+        }
+        if (bl.cluster_a != bl.cluster_b) {
+          if (!ClustersMayTouch(bl.cluster_a, bl.cluster_b, pad)) continue;  // refreshes both
+        } else if (cluster_stale[bl.cluster_a]) {
+          RefreshCluster(bl.cluster_a);
+        }
+        for (int sb = bl.sub_begin; sb < bl.sub_end; ++sb) {
+          const PairSet::SubBlock& sub = set.subs[sb];
+          if (sub.sub_a != sub.sub_b) {
+            double ra = 0.0;
+            double rb = 0.0;
+            const Eigen::Vector3d& ca = SubCenter(sub.sub_a, ra);
+            const Eigen::Vector3d& cb = SubCenter(sub.sub_b, rb);
+            const double r = ra + rb + pad;
+            if ((ca - cb).squaredNorm() >= r * r) continue;
+          }
+          for (int k = sub.begin; k < sub.end; ++k) {
+            const int a = set.pairs[k].first;
+            const int b = set.pairs[k].second;
+            const double r = body_radius[a] + body_radius[b] + pad;
+            if ((body_world[a] - body_world[b]).squaredNorm() >= r * r) continue;
+            if (!pair(a, b)) return;
+          }
         }
       }
     }
@@ -815,8 +883,13 @@ CollisionChecker::CollisionChecker(CollisionWorldPtr world)
   s.shape_seen.assign(ns, 0);
   s.shape_center_world.assign(ns, Eigen::Vector3d::Zero());
   s.shape_cluster.assign(ns, 0);
+  s.shape_frame.assign(ns, nl);
+
   s.sub_world.assign(nsub, Eigen::Vector3d::Zero());
   s.cluster_world.assign(nc, Eigen::Vector3d::Zero());
+  s.group_center.assign(s.w->groups.size(), Eigen::Vector3d::Zero());
+  s.group_radius.assign(s.w->groups.size(), 0.0);
+  s.group_seen.assign(s.w->groups.size(), 0);
   s.body_cluster.assign(nb, 0);
   s.body_radius.assign(nb, 0.0);
   s.body_first_shape.assign(nb, 0);
@@ -833,6 +906,7 @@ CollisionChecker::CollisionChecker(CollisionWorldPtr world)
     const int f = s.body_frame[b];
     for (int i = body.first_shape; i < body.first_shape + body.num_shapes; ++i) {
       s.shape_cluster[i] = body.cluster;
+      s.shape_frame[i] = f;
     }
     if (f == nl) {
       s.body_world[b] = body.center;  // scene objects: world frame, fixed
@@ -865,8 +939,8 @@ bool CollisionChecker::InCollision(const Eigen::VectorXd& state, Margin margin) 
   return InCollision(state, *world_->AllPairs(), margin, nullptr);
 }
 
-bool CollisionChecker::InCollision(const Eigen::VectorXd& state, const PairSet& pairs,
-                                   Margin margin, const AllowedCollisions* allowed) {
+bool CollisionChecker::InCollision(const Eigen::VectorXd& state, const PairSet& pairs, Margin margin,
+                                   const AllowedCollisions* allowed) {
   s_->SetState(state, "state");
   bool hit = false;
   s_->Run(pairs, margin, allowed, [&](int, int) {
@@ -885,8 +959,8 @@ bool CollisionChecker::InCollisionPlainFcl(const Eigen::VectorXd& state, const P
   return false;
 }
 
-void CollisionChecker::ContactPairsPlainFcl(const Eigen::VectorXd& state, const PairSet& pairs,
-                                            Margin margin, std::vector<std::pair<int, int>>& out) {
+void CollisionChecker::ContactPairsPlainFcl(const Eigen::VectorXd& state, const PairSet& pairs, Margin margin,
+                                            std::vector<std::pair<int, int>>& out) {
   out.clear();
   s_->SetState(state, "state");
   for (const auto& p : pairs.pairs) {
@@ -896,9 +970,8 @@ void CollisionChecker::ContactPairsPlainFcl(const Eigen::VectorXd& state, const 
   }
 }
 
-void CollisionChecker::ContactPairs(const Eigen::VectorXd& state, const PairSet& pairs,
-                                    Margin margin, std::vector<std::pair<int, int>>& out,
-                                    const AllowedCollisions* allowed) {
+void CollisionChecker::ContactPairs(const Eigen::VectorXd& state, const PairSet& pairs, Margin margin,
+                                    std::vector<std::pair<int, int>>& out, const AllowedCollisions* allowed) {
   out.clear();
   s_->SetState(state, "state");
   s_->Run(pairs, margin, allowed, [&](int a, int b) {
@@ -917,8 +990,7 @@ std::vector<Contact> CollisionChecker::Contacts(const Eigen::VectorXd& state, co
   return out;
 }
 
-DistanceResult CollisionChecker::MinDistance(const Eigen::VectorXd& state,
-                                             const std::vector<int>& set_a,
+DistanceResult CollisionChecker::MinDistance(const Eigen::VectorXd& state, const std::vector<int>& set_a,
                                              const std::vector<int>& set_b) {
   State& s = *s_;
   s.SetState(state, "state");
@@ -927,10 +999,9 @@ DistanceResult CollisionChecker::MinDistance(const Eigen::VectorXd& state,
     for (std::size_t i = 0; i < set->size(); ++i) {
       const int b = (*set)[i];
       if (b < 0 || b >= nb) {
-        throw InvalidArgument(std::string(set == &set_a ? "set_a" : "set_b") + "[" +
-                                  std::to_string(i) + "]",
-                              "expected a body index in [0, " + std::to_string(nb) + "), got " +
-                                  std::to_string(b));
+        throw InvalidArgument(
+            std::string(set == &set_a ? "set_a" : "set_b") + "[" + std::to_string(i) + "]",
+            "expected a body index in [0, " + std::to_string(nb) + "), got " + std::to_string(b));
       }
     }
   }
@@ -961,8 +1032,7 @@ DistanceResult CollisionChecker::MinDistance(const Eigen::VectorXd& state,
 }
 
 MotionResult CollisionChecker::CheckMotion(const Eigen::VectorXd& from, const Eigen::VectorXd& to,
-                                           const PairSet& pairs, Margin margin,
-                                           const MotionParams& params,
+                                           const PairSet& pairs, Margin margin, const MotionParams& params,
                                            const AllowedCollisions* allowed) {
   State& s = *s_;
   RequireSize(from.size(), s.nv, "from");
@@ -970,20 +1040,20 @@ MotionResult CollisionChecker::CheckMotion(const Eigen::VectorXd& from, const Ei
   RequireSize(to.size(), s.nv, "to");
   RequireFinite(to, "to");
   if (!(std::isfinite(params.max_step_rad) && params.max_step_rad > 0)) {
-    throw InvalidArgument("max_step_rad", "expected a positive step in rad, got " +
-                                              std::to_string(params.max_step_rad));
+    throw InvalidArgument("max_step_rad",
+                          "expected a positive step in rad, got " + std::to_string(params.max_step_rad));
   }
   if (!(std::isfinite(params.max_step_m) && params.max_step_m > 0)) {
-    throw InvalidArgument("max_step_m", "expected a positive step in m, got " +
-                                            std::to_string(params.max_step_m));
+    throw InvalidArgument("max_step_m",
+                          "expected a positive step in m, got " + std::to_string(params.max_step_m));
   }
   double steps = 1.0;
   for (int v = 0; v < s.nv; ++v) {
     double d = to[v] - from[v];
     if (s.is_continuous_var[v]) d = WrapToPi(d);
     s.delta[v] = d;
-    steps = std::max(steps, std::ceil(std::abs(d) / (s.is_prismatic_var[v] ? params.max_step_m
-                                                                             : params.max_step_rad)));
+    steps = std::max(
+        steps, std::ceil(std::abs(d) / (s.is_prismatic_var[v] ? params.max_step_m : params.max_step_rad)));
   }
   const int n = static_cast<int>(steps);
   MotionResult result;

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <tuple>
 #include <unordered_map>
 
 #include "core/collision/world_impl.h"
@@ -23,6 +24,9 @@ namespace {
 
 // Subtrees whose reach bound is below this become one cluster (a hand, a wrist with its hand).
 constexpr double kClusterRadius = 0.30;
+// Subtrees whose reach bound is below this and that carry at least two clusters become one chain
+// group (a wrist with its hand).
+constexpr double kGroupRadius = 0.60;
 
 using GeomPtr = std::shared_ptr<fcl::CollisionGeometryd>;
 
@@ -42,21 +46,24 @@ GeomPtr MakeMesh(const scene::TriangleMesh& mesh) {
 /// A primitive grown by `d` on every side. Exact for spheres and capsules; for boxes and cylinders
 /// the result contains the true offset shape (the rounded edges become sharp), so the inflated test
 /// is conservative.
-GeomPtr MakePrimitive(scene::GeometryType type, const Eigen::Vector3d& box, double radius,
-                      double length, double d) {
+GeomPtr MakePrimitive(scene::GeometryType type, const Eigen::Vector3d& box, double radius, double length,
+                      double d) {
   GeomPtr g;
   switch (type) {
     case scene::GeometryType::kBox:
       g = std::make_shared<fcl::Boxd>(box.x() + 2 * d, box.y() + 2 * d, box.z() + 2 * d);
       break;
-    case scene::GeometryType::kSphere: g = std::make_shared<fcl::Sphered>(radius + d); break;
+    case scene::GeometryType::kSphere:
+      g = std::make_shared<fcl::Sphered>(radius + d);
+      break;
     case scene::GeometryType::kCylinder:
       g = std::make_shared<fcl::Cylinderd>(radius + d, length + 2 * d);
       break;
     case scene::GeometryType::kCapsule:
       g = std::make_shared<fcl::Capsuled>(radius + d, length);
       break;
-    default: break;
+    default:
+      break;
   }
   g->computeLocalAABB();
   return g;
@@ -88,30 +95,41 @@ bool Intersects(const std::vector<std::uint64_t>& a, const std::vector<std::uint
 
 PairSetPtr CollisionWorld::Impl::MakePairSet(std::vector<std::pair<int, int>> pairs) const {
   auto set = std::make_shared<PairSet>();
-  // Sub-cluster indices grow with the cluster index, so ordering by sub-cluster pair also orders
-  // by cluster pair.
+  // Pairs are ordered by span, then by sub-cluster pair. Sub-cluster indices grow with the cluster
+  // index, so within a span ordering by sub-cluster pair also orders by cluster pair.
   auto key = [&](const std::pair<int, int>& p) {
     int sa = bodies[p.first].sub;
     int sb = bodies[p.second].sub;
     if (sa > sb) std::swap(sa, sb);
-    return std::make_pair(sa, sb);
+    int ga = Side(subs[sa].cluster);
+    int gb = Side(subs[sb].cluster);
+    if (ga > gb) std::swap(ga, gb);
+    return std::make_tuple(ga, gb, sa, sb);
   };
-  std::stable_sort(pairs.begin(), pairs.end(),
-                   [&](const auto& x, const auto& y) { return key(x) < key(y); });
+  std::stable_sort(pairs.begin(), pairs.end(), [&](const auto& x, const auto& y) { return key(x) < key(y); });
   set->pairs = std::move(pairs);
+  const int num_groups = static_cast<int>(groups.size());
   for (int i = 0; i < static_cast<int>(set->pairs.size()); ++i) {
-    const auto k = key(set->pairs[i]);
-    const int ca = subs[k.first].cluster;
-    const int cb = subs[k.second].cluster;
-    if (set->blocks.empty() || set->blocks.back().cluster_a != ca ||
-        set->blocks.back().cluster_b != cb) {
+    const auto [ga, gb, sa, sb] = key(set->pairs[i]);
+    int ca = subs[sa].cluster;
+    int cb = subs[sb].cluster;
+    if (ca > cb) std::swap(ca, cb);
+    if (set->spans.empty() || set->spans.back().side_a != ga || set->spans.back().side_b != gb) {
+      const int b = static_cast<int>(set->blocks.size());
+      set->spans.push_back(PairSet::Span{ga, gb, ga != gb && (ga < num_groups || gb < num_groups), b, b});
+    }
+    const bool new_block = set->blocks.size() == static_cast<std::size_t>(set->spans.back().block_begin) ||
+                           set->blocks.back().cluster_a != ca || set->blocks.back().cluster_b != cb;
+    if (new_block) {
       const bool single = clusters[ca].root_link < 0 && clusters[cb].root_link < 0;
       const int sub = static_cast<int>(set->subs.size());
       set->blocks.push_back(PairSet::Block{ca, cb, single, sub, sub});
+      set->spans.back().block_end = static_cast<int>(set->blocks.size());
     }
-    if (set->subs.empty() || set->subs.back().sub_a != k.first ||
-        set->subs.back().sub_b != k.second || set->blocks.back().sub_end == set->blocks.back().sub_begin) {
-      set->subs.push_back(PairSet::SubBlock{k.first, k.second, i, i + 1});
+    const int s1 = std::min(sa, sb);
+    const int s2 = std::max(sa, sb);
+    if (new_block || set->subs.back().sub_a != s1 || set->subs.back().sub_b != s2) {
+      set->subs.push_back(PairSet::SubBlock{s1, s2, i, i + 1});
       set->blocks.back().sub_end = static_cast<int>(set->subs.size());
     } else {
       set->subs.back().end = i + 1;
@@ -122,8 +140,7 @@ PairSetPtr CollisionWorld::Impl::MakePairSet(std::vector<std::pair<int, int>> pa
 
 CollisionWorld::~CollisionWorld() = default;
 
-std::shared_ptr<const CollisionWorld> CollisionWorld::Build(robot::RobotModelPtr robot,
-                                                            scene::ScenePtr scene,
+std::shared_ptr<const CollisionWorld> CollisionWorld::Build(robot::RobotModelPtr robot, scene::ScenePtr scene,
                                                             const CollisionParams& params) {
   if (!robot) throw InvalidArgument("robot", "expected a robot model, got null");
   if (!scene) throw InvalidArgument("scene", "expected a scene, got null");
@@ -150,8 +167,7 @@ std::shared_ptr<const CollisionWorld> CollisionWorld::Build(robot::RobotModelPtr
   const int num_links = static_cast<int>(links.size());
 
   std::map<std::string, std::shared_ptr<const scene::TriangleMesh>> robot_meshes;
-  auto add_body = [&](BodyInfo info, bool is_robot, int carrier,
-                      const std::vector<ShapeSource>& sources) {
+  auto add_body = [&](BodyInfo info, bool is_robot, int carrier, const std::vector<ShapeSource>& sources) {
     BodyRec b;
     b.info = std::move(info);
     b.robot = is_robot;
@@ -189,10 +205,18 @@ std::shared_ptr<const CollisionWorld> CollisionWorld::Build(robot::RobotModelPtr
       } else {
         s.inflatable = true;
         switch (src.type) {
-          case scene::GeometryType::kSphere: s.kind = ShapeKind::kSphere; break;
-          case scene::GeometryType::kCapsule: s.kind = ShapeKind::kCapsule; break;
-          case scene::GeometryType::kBox: s.kind = ShapeKind::kBox; break;
-          default: s.kind = ShapeKind::kCylinder; break;
+          case scene::GeometryType::kSphere:
+            s.kind = ShapeKind::kSphere;
+            break;
+          case scene::GeometryType::kCapsule:
+            s.kind = ShapeKind::kCapsule;
+            break;
+          case scene::GeometryType::kBox:
+            s.kind = ShapeKind::kBox;
+            break;
+          default:
+            s.kind = ShapeKind::kCylinder;
+            break;
         }
         s.round = s.kind == ShapeKind::kSphere || s.kind == ShapeKind::kCapsule;
         s.radius = src.radius;
@@ -429,6 +453,41 @@ std::shared_ptr<const CollisionWorld> CollisionWorld::Build(robot::RobotModelPtr
     cl.num_subs = static_cast<int>(w.subs.size()) - cl.first_sub;
   }
 
+  // Chain groups: the topmost links whose subtree reach bound is at most kGroupRadius and whose
+  // subtree carries at least two clusters (a cluster belongs to the subtree of its root link, a
+  // singleton to that of its carrier).
+  w.cluster_group.assign(w.clusters.size(), -1);
+  {
+    std::vector<int> anchor_count(num_links, 0);
+    std::vector<int> cluster_anchor(w.clusters.size(), -1);
+    for (std::size_t c = 0; c < w.clusters.size(); ++c) {
+      const ClusterRec& cl = w.clusters[c];
+      cluster_anchor[c] = cl.root_link >= 0 ? cl.root_link : w.bodies[cl.body].carrier;
+      for (int l = cluster_anchor[c]; l >= 0; l = parent_link[l]) ++anchor_count[l];
+    }
+    std::vector<int> link_group(num_links, -1);
+    std::vector<int> order{0};  // the root, then every child after its parent
+    for (const robot::Joint& j : model.joints()) order.push_back(j.child_link);
+    for (const int l : order) {
+      const int p = parent_link[l];
+      if (p >= 0 && link_group[p] >= 0) {
+        link_group[l] = link_group[p];
+        continue;
+      }
+      if (reach[l] > kGroupRadius || anchor_count[l] < 2) continue;
+      link_group[l] = static_cast<int>(w.groups.size());
+      GroupRec g;
+      g.root_link = l;
+      w.groups.push_back(std::move(g));
+    }
+    for (std::size_t c = 0; c < w.clusters.size(); ++c) {
+      const int a = cluster_anchor[c];
+      if (a < 0 || link_group[a] < 0) continue;
+      w.cluster_group[c] = link_group[a];
+      w.groups[link_group[a]].clusters.push_back(static_cast<int>(c));
+    }
+  }
+
   // Candidate pairs.
   for (int a = 0; a < num_bodies; ++a) {
     for (int b = a + 1; b < num_bodies; ++b) {
@@ -470,9 +529,13 @@ double CollisionWorld::MarginValue(Margin margin) const {
   return impl_->margins[static_cast<int>(margin)];
 }
 
-int CollisionWorld::num_bodies() const { return static_cast<int>(impl_->bodies.size()); }
+int CollisionWorld::num_bodies() const {
+  return static_cast<int>(impl_->bodies.size());
+}
 
-const BodyInfo& CollisionWorld::body(int index) const { return impl_->bodies.at(index).info; }
+const BodyInfo& CollisionWorld::body(int index) const {
+  return impl_->bodies.at(index).info;
+}
 
 int CollisionWorld::FindBody(const std::string& name) const {
   for (int i = 0; i < num_bodies(); ++i) {
@@ -481,7 +544,9 @@ int CollisionWorld::FindBody(const std::string& name) const {
   throw NotFound("no collision body (link with shapes or object) named '" + name + "'");
 }
 
-int CollisionWorld::LinkBody(int link) const { return impl_->link_body.at(link); }
+int CollisionWorld::LinkBody(int link) const {
+  return impl_->link_body.at(link);
+}
 
 std::vector<int> CollisionWorld::BodiesMovedBy(const std::string& group) const {
   const robot::Group& g = robot_->FindGroup(group);
@@ -522,7 +587,9 @@ std::vector<int> CollisionWorld::SceneObjectBodies() const {
   return out;
 }
 
-const PairSetPtr& CollisionWorld::AllPairs() const { return impl_->all_pairs; }
+const PairSetPtr& CollisionWorld::AllPairs() const {
+  return impl_->all_pairs;
+}
 
 const PairSetPtr& CollisionWorld::GroupPairs(const std::string& group) const {
   for (std::size_t i = 0; i < impl_->group_names.size(); ++i) {
@@ -537,9 +604,9 @@ PairSetPtr CollisionWorld::PairsForActiveLinks(const std::vector<int>& active_li
   for (std::size_t i = 0; i < active_links.size(); ++i) {
     const int l = active_links[i];
     if (l < 0 || l >= num_links) {
-      throw InvalidArgument("active_links[" + std::to_string(i) + "]",
-                            "expected a link index in [0, " + std::to_string(num_links) + "), got " +
-                                std::to_string(l));
+      throw InvalidArgument(
+          "active_links[" + std::to_string(i) + "]",
+          "expected a link index in [0, " + std::to_string(num_links) + "), got " + std::to_string(l));
     }
     active[l] = 1;
   }
@@ -563,6 +630,8 @@ PairSetPtr CollisionWorld::AllRobotLinkPairs() const {
   return impl_->MakePairSet(std::move(pairs));
 }
 
-std::size_t CollisionWorld::NumPairs(const PairSet& pairs) { return pairs.pairs.size(); }
+std::size_t CollisionWorld::NumPairs(const PairSet& pairs) {
+  return pairs.pairs.size();
+}
 
 }  // namespace synergos::collision

@@ -89,8 +89,8 @@ inline double PointCylinderDistance(const Eigen::Vector3d& x, double r, double h
 /// is 1-Lipschitz in the point). Stops early once a value below `stop_below` is seen, and once the
 /// minimum is known to be at least `stop_above` (then returns a value >= stop_above): on the
 /// bracket [lo, hi] the distance is at least min(f1, f2) - |d| (hi - lo).
-inline double SegmentCylinderDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& d, double r,
-                                      double h, double stop_below = 0.0,
+inline double SegmentCylinderDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& d, double r, double h,
+                                      double stop_below = 0.0,
                                       double stop_above = std::numeric_limits<double>::infinity()) {
   auto f = [&](double t) { return PointCylinderDistance(p + t * d, r, h); };
   const double len = d.norm();
@@ -129,8 +129,8 @@ inline double SegmentCylinderDistance(const Eigen::Vector3d& p, const Eigen::Vec
 /// 4.4.1): half extents `ha`, `hb`; box b sits at rotation `rot` and translation `t` in a's frame.
 /// True when they intersect (touching counts; parallel edges get a 1e-12 guard, so boxes closer
 /// than that may count as touching).
-inline bool BoxesIntersect(const Eigen::Vector3d& ha, const Eigen::Vector3d& hb,
-                           const Eigen::Matrix3d& rot, const Eigen::Vector3d& t) {
+inline bool BoxesIntersect(const Eigen::Vector3d& ha, const Eigen::Vector3d& hb, const Eigen::Matrix3d& rot,
+                           const Eigen::Vector3d& t) {
   constexpr double kEps = 1e-12;
   Eigen::Matrix3d abs_rot;
   for (int i = 0; i < 3; ++i) {
@@ -156,14 +156,50 @@ inline bool BoxesIntersect(const Eigen::Vector3d& ha, const Eigen::Vector3d& hb,
   return true;
 }
 
+/// True when one of the 15 separating axes of two solid boxes (half extents `ha`, `hb`, box b at
+/// rotation `rot` and translation `t` in a's frame) separates them by more than `m` >= 0: then
+/// their distance exceeds m (the gap along any unit direction is a lower bound of the distance).
+/// The gap along an edge cross product a_i x b_j is measured on the unit axis (its length is
+/// sqrt(1 - rot(i, j)^2)); nearly parallel edge pairs are skipped (no rejection).
+inline bool BoxesSeparatedBy(const Eigen::Vector3d& ha, const Eigen::Vector3d& hb, const Eigen::Matrix3d& rot,
+                             const Eigen::Vector3d& t, double m) {
+  constexpr double kEps = 1e-12;
+  Eigen::Matrix3d abs_rot;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) abs_rot(i, j) = std::abs(rot(i, j)) + kEps;
+  }
+  for (int i = 0; i < 3; ++i) {  // a's face normals (unit)
+    if (std::abs(t[i]) - (ha[i] + hb.dot(abs_rot.row(i))) > m) return true;
+  }
+  for (int j = 0; j < 3; ++j) {  // b's face normals (unit)
+    if (std::abs(t.dot(rot.col(j))) - (ha.dot(abs_rot.col(j)) + hb[j]) > m) return true;
+  }
+  const double m2 = m * m;
+  for (int i = 0; i < 3; ++i) {  // edge cross products a_i x b_j
+    const int i1 = (i + 1) % 3;
+    const int i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const double len2 = 1.0 - rot(i, j) * rot(i, j);
+      if (len2 < 1e-9) continue;
+      const int j1 = (j + 1) % 3;
+      const int j2 = (j + 2) % 3;
+      const double ra = ha[i1] * abs_rot(i2, j) + ha[i2] * abs_rot(i1, j);
+      const double rb = hb[j1] * abs_rot(i, j2) + hb[j2] * abs_rot(i, j1);
+      const double gap = std::abs(t[i2] * rot(i1, j) - t[i1] * rot(i2, j)) - (ra + rb);
+      if (gap > 0.0 && gap * gap > m2 * len2) return true;
+    }
+  }
+  return false;
+}
+
 /// True when two solid boxes are closer than `m` (> 0): half extents `ha`, `hb`, box b at `rot`,
 /// `t` in a's frame. Exact: the distance of two boxes is attained at a vertex or on an edge of one
 /// of them, so it is the smallest distance from an edge of either box to the other box
-/// (SegmentBoxDistanceSquared, 24 calls at most). Boxes grown by m/2 that stay apart reject first.
-inline bool BoxesCloserThan(const Eigen::Vector3d& ha, const Eigen::Vector3d& hb,
-                            const Eigen::Matrix3d& rot, const Eigen::Vector3d& t, double m) {
-  const Eigen::Vector3d g = Eigen::Vector3d::Constant(0.5 * m);
-  if (!BoxesIntersect(ha + g, hb + g, rot, t)) return false;
+/// (SegmentBoxDistanceSquared, 24 calls at most). An axis separating them by more than m rejects
+/// first (BoxesSeparatedBy), intersecting boxes accept.
+inline bool BoxesCloserThan(const Eigen::Vector3d& ha, const Eigen::Vector3d& hb, const Eigen::Matrix3d& rot,
+                            const Eigen::Vector3d& t, double m) {
+  if (BoxesSeparatedBy(ha, hb, rot, t, m)) return false;
   if (BoxesIntersect(ha, hb, rot, t)) return true;
   const double m2 = m * m;
   // Edges of `h` (in its own frame) mapped by (r, o) into the other box's frame.
@@ -175,8 +211,8 @@ inline bool BoxesCloserThan(const Eigen::Vector3d& ha, const Eigen::Vector3d& hb
       const Eigen::Vector3d d = r.col(axis) * (2.0 * h[axis]);
       for (int su = -1; su <= 1; su += 2) {
         for (int sv = -1; sv <= 1; sv += 2) {
-          const Eigen::Vector3d p = o + r.col(axis) * (-h[axis]) + r.col(u) * (su * h[u]) +
-                                    r.col(v) * (sv * h[v]);
+          const Eigen::Vector3d p =
+              o + r.col(axis) * (-h[axis]) + r.col(u) * (su * h[u]) + r.col(v) * (sv * h[v]);
           if (SegmentBoxDistanceSquared(p, d, other, m2) < m2) return true;
         }
       }
@@ -199,8 +235,8 @@ inline double CylinderSupport(const Eigen::Vector3d& n, const Eigen::Vector3d& a
 /// the box's face normals, the cylinder's axis, the axis crossed with each box edge and the line
 /// of the centres. A rejection only (an undecided pair may still be apart).
 inline bool BoxCylinderSeparated(const Eigen::Vector3d& hb, const Eigen::Matrix3d& rb,
-                                 const Eigen::Vector3d& cb, const Eigen::Vector3d& a, double r,
-                                 double h, const Eigen::Vector3d& cc) {
+                                 const Eigen::Vector3d& cb, const Eigen::Vector3d& a, double r, double h,
+                                 const Eigen::Vector3d& cc) {
   const Eigen::Vector3d t = cc - cb;
   auto separated = [&](const Eigen::Vector3d& n) {  // n unit
     const double box = hb.x() * std::abs(n.dot(rb.col(0))) + hb.y() * std::abs(n.dot(rb.col(1))) +
@@ -224,8 +260,7 @@ inline bool BoxCylinderSeparated(const Eigen::Vector3d& hb, const Eigen::Matrix3
 /// heights h1, h2, centres c1, c2) disjoint: each axis, their cross product, the line of the
 /// centres and the centre line's components perpendicular to each axis. A rejection only.
 inline bool CylindersSeparated(const Eigen::Vector3d& a1, double r1, double h1, const Eigen::Vector3d& c1,
-                               const Eigen::Vector3d& a2, double r2, double h2,
-                               const Eigen::Vector3d& c2) {
+                               const Eigen::Vector3d& a2, double r2, double h2, const Eigen::Vector3d& c2) {
   const Eigen::Vector3d t = c2 - c1;
   auto separated = [&](const Eigen::Vector3d& n) {  // n unit
     return std::abs(n.dot(t)) > CylinderSupport(n, a1, r1, h1) + CylinderSupport(n, a2, r2, h2);

@@ -35,8 +35,8 @@ struct ShapeRec {
   bool round = false;
   /// Primitives can be inflated; meshes and octrees cannot (their pairs use a distance threshold).
   bool inflatable = false;
-  double radius = 0.0;       ///< sphere, capsule, cylinder
-  double half_length = 0.0;  ///< capsule (segment), cylinder (half height)
+  double radius = 0.0;                                     ///< sphere, capsule, cylinder
+  double half_length = 0.0;                                ///< capsule (segment), cylinder (half height)
   Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();  ///< box
   /// Bounding sphere in the shape frame (exact shape, no margin).
   Eigen::Vector3d sphere_center = Eigen::Vector3d::Zero();
@@ -48,8 +48,8 @@ struct ShapeRec {
 
 struct BodyRec {
   BodyInfo info;
-  bool robot = false;   ///< link or attached object (moves with a link)
-  int carrier = -1;     ///< link whose frame carries the shapes; -1 = world (scene objects)
+  bool robot = false;  ///< link or attached object (moves with a link)
+  int carrier = -1;    ///< link whose frame carries the shapes; -1 = world (scene objects)
   int first_shape = 0;
   int num_shapes = 0;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< bounding sphere, carrier frame
@@ -68,19 +68,28 @@ struct ClusterRec {
   int root_link = -1;
   int body = -1;
   double radius = 0.0;
-  std::vector<int> members;         ///< rooted: bodies carried by the subtree
-  std::vector<int> links;           ///< rooted: links strictly below the root, parents first
-  std::vector<int> inner_variables; ///< rooted: variables of the joints below the root
-  int first_sub = 0;                ///< sub-clusters [first_sub, first_sub + num_subs)
+  std::vector<int> members;          ///< rooted: bodies carried by the subtree
+  std::vector<int> links;            ///< rooted: links strictly below the root, parents first
+  std::vector<int> inner_variables;  ///< rooted: variables of the joints below the root
+  int first_sub = 0;                 ///< sub-clusters [first_sub, first_sub + num_subs)
   int num_subs = 0;
+};
+
+/// A chain group: the clusters carried by the subtree of `root_link` (a wrist with its hand), whose
+/// reach bound about the root's origin is at most kGroupRadius in every configuration. The checker
+/// bounds the group by a sphere computed per query from its members' current spheres, and tests it
+/// once against each cluster or group outside it before the blocks between them.
+struct GroupRec {
+  int root_link = -1;
+  std::vector<int> clusters;
 };
 
 /// One level below a cluster: a singleton cluster's body, or in a rooted cluster the root link's
 /// own bodies or the subtree of one child of the root (one finger of a hand).
 struct SubRec {
   int cluster = -1;
-  int body = -1;              ///< singleton: the body (its sphere is the body's sphere)
-  std::vector<int> members;   ///< rooted: the bodies
+  int body = -1;             ///< singleton: the body (its sphere is the body's sphere)
+  std::vector<int> members;  ///< rooted: the bodies
 };
 
 }  // namespace synergos::collision
@@ -94,8 +103,8 @@ class PairSet {
   struct Block {
     int cluster_a;
     int cluster_b;
-    bool single;     ///< both clusters are singletons
-    int sub_begin;   ///< into `subs`
+    bool single;    ///< both clusters are singletons
+    int sub_begin;  ///< into `subs`
     int sub_end;
   };
   /// The pairs of a block between two sub-clusters (sub_a <= sub_b).
@@ -105,6 +114,17 @@ class PairSet {
     int begin;  ///< into `pairs`
     int end;
   };
+  /// The blocks between two sides, each a chain group or a cluster outside every group (side_a <=
+  /// side_b in the encoding: group g is g, cluster c outside groups is num_groups + c). When a side
+  /// is a group and the sides differ, the group's sphere is tested first.
+  struct Span {
+    int side_a;
+    int side_b;
+    bool test;  ///< a side is a group and side_a != side_b
+    int block_begin;
+    int block_end;
+  };
+  std::vector<Span> spans;
   std::vector<Block> blocks;
   std::vector<SubBlock> subs;
   std::vector<std::pair<int, int>> pairs;  ///< body pairs, grouped by block and sub-block
@@ -115,7 +135,9 @@ struct CollisionWorld::Impl {
   std::vector<ShapeRec> shapes;
   std::vector<ClusterRec> clusters;
   std::vector<SubRec> subs;
-  std::vector<int> link_body;  ///< per link, -1 when it has no shapes
+  std::vector<GroupRec> groups;
+  std::vector<int> cluster_group;  ///< per cluster: its chain group, or -1
+  std::vector<int> link_body;      ///< per link, -1 when it has no shapes
   /// Per link, the bitset of variables on its path from the root.
   std::vector<std::vector<std::uint64_t>> path_vars;
   /// Candidate pairs after static exclusions (disabled, touch links, object-object).
@@ -128,6 +150,11 @@ struct CollisionWorld::Impl {
   double margins[3] = {0, 0, 0};
 
   PairSetPtr MakePairSet(std::vector<std::pair<int, int>> pairs) const;
+  /// Span side of a cluster (PairSet::Span).
+  int Side(int cluster) const {
+    const int g = cluster_group[cluster];
+    return g >= 0 ? g : static_cast<int>(groups.size()) + cluster;
+  }
 };
 
 }  // namespace synergos::collision

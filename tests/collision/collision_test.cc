@@ -49,7 +49,9 @@ const char* kProbeGroups = R"(<robot_groups robot="probe" state_group="all">
   <disable_collisions link1="post" link2="arm" reason="adjacent"/>
 </robot_groups>)";
 
-RobotModelPtr Probe() { return RobotModel::FromStrings(kProbeUrdf, kProbeGroups, "."); }
+RobotModelPtr Probe() {
+  return RobotModel::FromStrings(kProbeUrdf, kProbeGroups, ".");
+}
 
 scene::ObjectPtr SphereAt(const std::string& name, const Eigen::Vector3d& p, double r) {
   auto o = std::make_shared<Object>();
@@ -81,8 +83,8 @@ TEST(ProbeRobot, MinimumDistanceMatchesClosedForm) {
   // Slider sphere above the arm: 1 m apart in z.
   EXPECT_NEAR(checker.MinDistance(ProbeState(0, 0.5), {slider}, {arm}).distance, 1.0 - 0.15, 1e-12);
   // Post (an FCL cylinder, GJK) to the slider at x = 3: nearest is the top rim (0.05, 0, 1).
-  EXPECT_NEAR(checker.MinDistance(ProbeState(0, 3), {slider}, {post}).distance,
-              std::hypot(2.95, 1.0) - 0.1, 2e-3);
+  EXPECT_NEAR(checker.MinDistance(ProbeState(0, 3), {slider}, {post}).distance, std::hypot(2.95, 1.0) - 0.1,
+              2e-3);
   // Set distance = minimum over members.
   const auto r = checker.MinDistance(ProbeState(0, 3), {arm, slider}, {ball});
   EXPECT_NEAR(r.distance, 0.45, 1e-12);
@@ -94,7 +96,8 @@ TEST(ProbeRobot, MinimumDistanceMatchesClosedForm) {
 TEST(ProbeRobot, MarginsPadTheContactTest) {
   auto model = Probe();
   // Ball surface 5 mm from the capsule surface.
-  auto scene = Scene::Empty()->Apply({SceneChange::Add(SphereAt("ball", {0.5, 0.05 + 0.1 + 0.005, 1.0}, 0.1))});
+  auto scene =
+      Scene::Empty()->Apply({SceneChange::Add(SphereAt("ball", {0.5, 0.05 + 0.1 + 0.005, 1.0}, 0.1))});
   CollisionParams params;
   params.planning_margin = 0.01;
   params.validation_margin = 0.002;
@@ -133,8 +136,8 @@ TEST(ProbeRobot, MotionCheckFindsCollisionInsideAFreeSegment) {
   // Bisection order: the end, then the midpoint, which already collides.
   EXPECT_EQ(r.states_checked, 2);
   // A segment that stays on one side is free; every state is visited.
-  const MotionResult free = checker.CheckMotion(from, ProbeState(-0.5, 3), *world->AllPairs(),
-                                                Margin::kNone, mp);
+  const MotionResult free =
+      checker.CheckMotion(from, ProbeState(-0.5, 3), *world->AllPairs(), Margin::kNone, mp);
   EXPECT_TRUE(free.valid);
   EXPECT_EQ(free.states_checked, static_cast<int>(std::ceil((M_PI / 2 - 0.5) / 0.01)));
   EXPECT_THROW(checker.CheckMotion(from, to, *world->AllPairs(), Margin::kNone, MotionParams{0.0}),
@@ -220,16 +223,18 @@ TEST(ProbeRobot, BadInputIsRejectedWithItsName) {
 // ---- MADAR --------------------------------------------------------------------------------------
 
 // SYNERGOS_ROBOTS_DIR overrides the compiled-in robots folder, as for the server.
-const std::string kRobots = std::getenv("SYNERGOS_ROBOTS_DIR") ? std::getenv("SYNERGOS_ROBOTS_DIR")
-                                                               : SYNERGOS_TEST_ROBOTS_DIR;
+const std::string kRobots =
+    std::getenv("SYNERGOS_ROBOTS_DIR") ? std::getenv("SYNERGOS_ROBOTS_DIR") : SYNERGOS_TEST_ROBOTS_DIR;
 
 RobotModelPtr Madar() {
-  static RobotModelPtr model = RobotModel::Load(kRobots + "/madar/madar.urdf",
-                                                kRobots + "/madar/madar.groups.xml");
+  static RobotModelPtr model =
+      RobotModel::Load(kRobots + "/madar/madar.urdf", kRobots + "/madar/madar.groups.xml");
   return model;
 }
 
-bool StartsWith(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
+bool StartsWith(const std::string& s, const std::string& prefix) {
+  return s.rfind(prefix, 0) == 0;
+}
 
 class Madar : public ::testing::Test {
  protected:
@@ -342,19 +347,19 @@ TEST_F(Madar, CheckerPosesMatchKinematics) {
 TEST_F(Madar, HandIntoTorsoIsDetected) {
   Eigen::VectorXd hit, before;
   // Right elbow folding the hand back towards the body.
-  const bool found = Sweep({"right_elbow_joint", "right_shoulder_lift_joint"}, {2.9, 1.5}, home_,
-                           [](const Contact& c) {
-                             const bool hand = StartsWith(c.body_a, "right_palm") || StartsWith(c.body_b, "right_palm") ||
-                                               c.body_a.find("right_index") == 0 || c.body_b.find("right_index") == 0 ||
-                                               c.body_a.find("right_middle") == 0 || c.body_b.find("right_middle") == 0 ||
-                                               c.body_a.find("right_ring") == 0 || c.body_b.find("right_ring") == 0 ||
-                                               c.body_a.find("right_thumb") == 0 || c.body_b.find("right_thumb") == 0;
-                             const bool torso = c.body_a == "torso_link" || c.body_b == "torso_link" ||
-                                                c.body_a == "body_link" || c.body_b == "body_link" ||
-                                                c.body_a == "base_link" || c.body_b == "base_link";
-                             return hand && torso;
-                           },
-                           &hit, &before);
+  const bool found = Sweep(
+      {"right_elbow_joint", "right_shoulder_lift_joint"}, {2.9, 1.5}, home_,
+      [](const Contact& c) {
+        const bool hand = StartsWith(c.body_a, "right_palm") || StartsWith(c.body_b, "right_palm") ||
+                          c.body_a.find("right_index") == 0 || c.body_b.find("right_index") == 0 ||
+                          c.body_a.find("right_middle") == 0 || c.body_b.find("right_middle") == 0 ||
+                          c.body_a.find("right_ring") == 0 || c.body_b.find("right_ring") == 0 ||
+                          c.body_a.find("right_thumb") == 0 || c.body_b.find("right_thumb") == 0;
+        const bool torso = c.body_a == "torso_link" || c.body_b == "torso_link" || c.body_a == "body_link" ||
+                           c.body_b == "body_link" || c.body_a == "base_link" || c.body_b == "base_link";
+        return hand && torso;
+      },
+      &hit, &before);
   ASSERT_TRUE(found) << "no hand-torso contact along the sweep";
   CollisionChecker checker(world_);
   EXPECT_TRUE(checker.InCollision(hit, Margin::kNone));
@@ -427,7 +432,8 @@ TEST_F(Madar, FingersIntoTheOtherHandAreDetected) {
       if ((lf && rh) || (lf2 && rh2)) {
         found = true;
         EXPECT_TRUE(checker.InCollision(q, Margin::kNone));
-        EXPECT_EQ(checker.MinDistance(q, {world_->FindBody(c.body_a)}, {world_->FindBody(c.body_b)}).distance, 0.0);
+        EXPECT_EQ(checker.MinDistance(q, {world_->FindBody(c.body_a)}, {world_->FindBody(c.body_b)}).distance,
+                  0.0);
         break;
       }
     }
@@ -474,7 +480,8 @@ TEST_F(Madar, OctreeAtTheHandIsDetected) {
   for (double dx = -0.03; dx <= 0.03; dx += 0.01)
     for (double dy = -0.03; dy <= 0.03; dy += 0.01)
       for (double dz = -0.03; dz <= 0.03; dz += 0.01) cloud.push_back(palm + Eigen::Vector3d(dx, dy, dz));
-  auto scene = Scene::Empty()->Apply({SceneChange::InsertPointCloud("camera_map", cloud, palm + Eigen::Vector3d(0.5, 0, 0.5), 0.02)});
+  auto scene = Scene::Empty()->Apply(
+      {SceneChange::InsertPointCloud("camera_map", cloud, palm + Eigen::Vector3d(0.5, 0, 0.5), 0.02)});
   auto world = CollisionWorld::Build(model_, scene);
   CollisionChecker checker(world);
   const auto contacts = checker.Contacts(home_, *world->AllPairs(), Margin::kNone);
@@ -497,7 +504,8 @@ TEST_F(Madar, GraspedObjectTouchesItsFingersButNotTheTable) {
   bottle->shapes.push_back(ObjectShape{Geometry::Cylinder(0.035, 0.2), Eigen::Isometry3d::Identity()});
   std::vector<std::string> touch = {"right_palm_link", "right_flange", "right_wrist_3_link"};
   for (const char* f : {"index", "middle", "ring", "thumb"}) {
-    for (int k = 0; k < 4; ++k) touch.push_back(std::string("right_") + f + "_" + std::to_string(k) + "_link");
+    for (int k = 0; k < 4; ++k)
+      touch.push_back(std::string("right_") + f + "_" + std::to_string(k) + "_link");
     touch.push_back(std::string("right_") + f + "_tip_link");
   }
   std::vector<std::string> present;
@@ -527,7 +535,8 @@ TEST_F(Madar, GraspedObjectTouchesItsFingersButNotTheTable) {
   CollisionChecker c2(world2);
   bool bottle_block = false;
   for (const auto& c : c2.Contacts(home_, *world2->AllPairs(), Margin::kNone)) {
-    bottle_block |= (c.body_a == "bottle" && c.body_b == "block") || (c.body_a == "block" && c.body_b == "bottle");
+    bottle_block |=
+        (c.body_a == "bottle" && c.body_b == "block") || (c.body_a == "block" && c.body_b == "bottle");
   }
   EXPECT_TRUE(bottle_block);
 }
@@ -547,7 +556,8 @@ TEST_F(Madar, MotionThroughTheOtherArmIsCaught) {
       Eigen::VectorXd a = mid, b = mid;
       a[v] -= 0.4;
       b[v] += 0.4;
-      if (checker.InCollision(a, pairs, Margin::kNone) || checker.InCollision(b, pairs, Margin::kNone)) continue;
+      if (checker.InCollision(a, pairs, Margin::kNone) || checker.InCollision(b, pairs, Margin::kNone))
+        continue;
       if (checker.InCollision(a, Margin::kNone) || checker.InCollision(b, Margin::kNone)) continue;
       const auto res = checker.CheckMotion(a, b, pairs, Margin::kNone);
       EXPECT_FALSE(res.valid);
@@ -637,8 +647,9 @@ TEST_F(Madar, FastPathAgreesWithPlainFcl) {
       contacts += static_cast<int>(a.size());
     }
   }
-  std::printf("fast vs plain FCL: 2000 states, arms pairs free in %d (zero margin) / %d (planning), %d contacts\n",
-              free_states[0], free_states[1], contacts);
+  std::printf(
+      "fast vs plain FCL: 2000 states, arms pairs free in %d (zero margin) / %d (planning), %d contacts\n",
+      free_states[0], free_states[1], contacts);
   EXPECT_GT(free_states[1], 100);
 }
 
@@ -667,8 +678,8 @@ TEST_F(Madar, FastPathAgreesWithPlainFclOnTheWholeBody) {
             continue;
           }
           const auto& lim = model_->variables()[v].limits;
-          q[v] = std::clamp(q[v] + std::uniform_real_distribution<double>(-0.3, 0.3)(rng), lim.lower,
-                            lim.upper);
+          q[v] =
+              std::clamp(q[v] + std::uniform_real_distribution<double>(-0.3, 0.3)(rng), lim.lower, lim.upper);
         }
       }
       for (const Margin m : {Margin::kNone, Margin::kValidation, Margin::kPlanning}) {
@@ -690,14 +701,73 @@ TEST_F(Madar, FastPathAgreesWithPlainFclOnTheWholeBody) {
   EXPECT_GT(free_states, 100);
 }
 
+// Near-contact states, where culling and closed forms are closest to changing a verdict: a free
+// arms state and a farther one that collides are bisected to 1e-12 of the segment under one
+// margin, and both sides of the boundary are compared with plain FCL at every margin, for the
+// arms pairs, the upper-arm pairs (torso and mount boxes against the upper arms' boxes: the
+// closed-form box-box test) and all pairs, in the empty and the table scene.
+TEST_F(Madar, FastPathAgreesWithPlainFclNearContact) {
+  std::mt19937 rng(31);
+  const Eigen::VectorXd centers[2] = {Named("ready"), home_};
+  const Margin margins[3] = {Margin::kNone, Margin::kValidation, Margin::kPlanning};
+  const std::vector<int> upper_arms = {model_->FindLink("left_upper_arm_link"),
+                                       model_->FindLink("right_upper_arm_link")};
+  // 2^-16 of a segment of at most 1.2 rad per joint: the two sides are at most ~20 micrometres
+  // apart, above the tolerance of FCL's GJK solver (within a micrometre of the boundary FCL and
+  // the closed forms may round a touching pair differently: seen for box-capsule and
+  // cylinder-capsule pairs, with the checker before the chain groups as well).
+  constexpr int kBisections = 16;
+  int boundaries = 0;
+  for (const bool table : {false, true}) {
+    auto world = CollisionWorld::Build(
+        model_, table ? Scene::Load(kRobots + "/madar/scenes/table.json") : Scene::Empty());
+    CollisionChecker fast(world);
+    CollisionChecker plain(world);
+    const PairSetPtr sets[3] = {world->GroupPairs("arms"), world->PairsForActiveLinks(upper_arms),
+                                world->AllPairs()};
+    std::vector<std::pair<int, int>> a, b;
+    for (int i = 0; i < 150; ++i) {
+      const PairSet& set = *sets[i % 3];
+      const Margin margin = margins[(i / 3) % 3];
+      const Eigen::VectorXd q0 = NearArms(centers[i % 2], 0.6, rng);
+      if (fast.InCollision(q0, set, margin)) continue;
+      const Eigen::VectorXd q1 = NearArms(q0, 1.2, rng);
+      if (!fast.InCollision(q1, set, margin)) continue;
+      double lo = 0.0;
+      double hi = 1.0;
+      for (int k = 0; k < kBisections; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (fast.InCollision(q0 + mid * (q1 - q0), set, margin) ? hi : lo) = mid;
+      }
+      ++boundaries;
+      for (const double t : {lo, hi}) {
+        const Eigen::VectorXd q = q0 + t * (q1 - q0);
+        for (const Margin m : margins) {
+          fast.ContactPairs(q, set, m, a);
+          plain.ContactPairsPlainFcl(q, set, m, b);
+          std::sort(a.begin(), a.end());
+          std::sort(b.begin(), b.end());
+          ASSERT_EQ(a, b) << "table " << table << " case " << i << " t " << t << " margin "
+                          << static_cast<int>(m);
+          ASSERT_EQ(fast.InCollision(q, set, m), !b.empty()) << i;
+        }
+      }
+    }
+  }
+  std::printf("fast vs plain FCL near contact: %d boundaries\n", boundaries);
+  EXPECT_GT(boundaries, 100);
+}
+
 TEST_F(Madar, WrongSizeAndNaNStatesAreNamed) {
   CollisionChecker checker(world_);
   try {
     checker.InCollision(Eigen::VectorXd::Zero(12));
     FAIL();
   } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("expected " + std::to_string(model_->num_variables()) + " values, got 12"),
-              std::string::npos) << e.what();
+    EXPECT_NE(
+        std::string(e.what()).find("expected " + std::to_string(model_->num_variables()) + " values, got 12"),
+        std::string::npos)
+        << e.what();
   }
   Eigen::VectorXd q = home_;
   q[5] = std::numeric_limits<double>::quiet_NaN();
