@@ -459,7 +459,13 @@ struct CollisionChecker::State {
     }
     const int c = gb - ng;
     const ClusterRec& cl = w->clusters[c];
-    if (cl.root_link < 0) return NearMask(cl.body, LowBits(body_num_shapes[cl.body]), ca, ra + pad) != 0;
+    if (cl.root_link < 0) {
+      const double r = ra + body_radius[cl.body] + pad;
+      if ((body_world[cl.body] - ca).squaredNorm() >= r * r) return false;
+      return body_num_shapes[cl.body] == 1 && w->shapes[body_first_shape[cl.body]].round
+                 ? true
+                 : NearMask(cl.body, LowBits(body_num_shapes[cl.body]), ca, ra + pad) != 0;
+    }
     if (cluster_stale[c]) {
       const double r = ra + cl.radius + pad;
       return (Pose(cl.root_link).t - ca).squaredNorm() < r * r;

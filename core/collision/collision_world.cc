@@ -27,6 +27,8 @@ constexpr double kClusterRadius = 0.30;
 // Subtrees whose reach bound is below this and that carry at least two clusters become one chain
 // group (a wrist with its hand).
 constexpr double kGroupRadius = 0.60;
+// A group's sphere is not tested against the singletons on the root's first three ancestors.
+constexpr int kGroupChainLinks = 3;
 
 using GeomPtr = std::shared_ptr<fcl::CollisionGeometryd>;
 
@@ -116,7 +118,12 @@ PairSetPtr CollisionWorld::Impl::MakePairSet(std::vector<std::pair<int, int>> pa
     if (ca > cb) std::swap(ca, cb);
     if (set->spans.empty() || set->spans.back().side_a != ga || set->spans.back().side_b != gb) {
       const int b = static_cast<int>(set->blocks.size());
-      set->spans.push_back(PairSet::Span{ga, gb, ga != gb && (ga < num_groups || gb < num_groups), b, b});
+      bool test = ga != gb && (ga < num_groups || gb < num_groups);
+      if (test && gb >= num_groups) {  // group against a cluster outside groups
+        const auto& chain = groups[ga].chain_clusters;
+        test = std::find(chain.begin(), chain.end(), gb - num_groups) == chain.end();
+      }
+      set->spans.push_back(PairSet::Span{ga, gb, test, b, b});
     }
     const bool new_block = set->blocks.size() == static_cast<std::size_t>(set->spans.back().block_begin) ||
                            set->blocks.back().cluster_a != ca || set->blocks.back().cluster_b != cb;
@@ -485,6 +492,15 @@ std::shared_ptr<const CollisionWorld> CollisionWorld::Build(robot::RobotModelPtr
       if (a < 0 || link_group[a] < 0) continue;
       w.cluster_group[c] = link_group[a];
       w.groups[link_group[a]].clusters.push_back(static_cast<int>(c));
+    }
+    for (GroupRec& g : w.groups) {
+      int l = parent_link[g.root_link];
+      for (int k = 0; k < kGroupChainLinks && l >= 0; ++k, l = parent_link[l]) {
+        const int b = w.link_body[l];
+        if (b >= 0 && w.clusters[w.bodies[b].cluster].root_link < 0) {
+          g.chain_clusters.push_back(w.bodies[b].cluster);
+        }
+      }
     }
   }
 

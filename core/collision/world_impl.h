@@ -82,6 +82,10 @@ struct ClusterRec {
 struct GroupRec {
   int root_link = -1;
   std::vector<int> clusters;
+  /// Singleton clusters carried by the root's first kGroupChainLinks ancestors (a wrist group's
+  /// own forearm and upper arm): always within reach of the group, so their spans skip the
+  /// group sphere test.
+  std::vector<int> chain_clusters;
 };
 
 /// One level below a cluster: a singleton cluster's body, or in a rooted cluster the root link's
