@@ -445,19 +445,22 @@ struct CollisionChecker::State {
   // each other, a group's sphere against a singleton's shapes (boxes and cylinders exactly:
   // NearMask), or against a rooted cluster's sphere. Padded by `pad`.
   bool SidesMayTouch(const PairSet::Span& span, double pad) {
-    const int ng = static_cast<int>(w->groups.size());
-    int ga = span.side_a;
-    int gb = span.side_b;
-    if (ga >= ng) std::swap(ga, gb);  // ga is a group
+    int ga = span.group_a;
+    int gb = span.group_b;
+    int other = span.side_b;  // the side that is not `ga` when it is not a group
+    if (ga < 0) {
+      std::swap(ga, gb);
+      other = span.side_a;
+    }
     double ra = 0.0;
     const Eigen::Vector3d& ca = GroupSphere(ga, ra);
-    if (gb < ng) {
+    if (gb >= 0) {
       double rb = 0.0;
       const Eigen::Vector3d& cb = GroupSphere(gb, rb);
       const double r = ra + rb + pad;
       return (ca - cb).squaredNorm() < r * r;
     }
-    const int c = gb - ng;
+    const int c = other;
     const ClusterRec& cl = w->clusters[c];
     if (cl.root_link < 0) {
       const double r = ra + body_radius[cl.body] + pad;

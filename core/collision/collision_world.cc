@@ -110,7 +110,6 @@ PairSetPtr CollisionWorld::Impl::MakePairSet(std::vector<std::pair<int, int>> pa
   };
   std::stable_sort(pairs.begin(), pairs.end(), [&](const auto& x, const auto& y) { return key(x) < key(y); });
   set->pairs = std::move(pairs);
-  const int num_groups = static_cast<int>(groups.size());
   for (int i = 0; i < static_cast<int>(set->pairs.size()); ++i) {
     const auto [ga, gb, sa, sb] = key(set->pairs[i]);
     int ca = subs[sa].cluster;
@@ -118,12 +117,14 @@ PairSetPtr CollisionWorld::Impl::MakePairSet(std::vector<std::pair<int, int>> pa
     if (ca > cb) std::swap(ca, cb);
     if (set->spans.empty() || set->spans.back().side_a != ga || set->spans.back().side_b != gb) {
       const int b = static_cast<int>(set->blocks.size());
-      bool test = ga != gb && (ga < num_groups || gb < num_groups);
-      if (test && gb >= num_groups) {  // group against a cluster outside groups
-        const auto& chain = groups[ga].chain_clusters;
-        test = std::find(chain.begin(), chain.end(), gb - num_groups) == chain.end();
+      const int group_a = cluster_group[ga];
+      const int group_b = cluster_group[gb];
+      bool test = ga != gb && (group_a >= 0 || group_b >= 0);
+      if (test && (group_a < 0 || group_b < 0)) {  // a group against a cluster outside groups
+        const auto& chain = groups[group_a >= 0 ? group_a : group_b].chain_clusters;
+        test = std::find(chain.begin(), chain.end(), group_a >= 0 ? gb : ga) == chain.end();
       }
-      set->spans.push_back(PairSet::Span{ga, gb, test, b, b});
+      set->spans.push_back(PairSet::Span{ga, gb, group_a, group_b, test, b, b});
     }
     const bool new_block = set->blocks.size() == static_cast<std::size_t>(set->spans.back().block_begin) ||
                            set->blocks.back().cluster_a != ca || set->blocks.back().cluster_b != cb;

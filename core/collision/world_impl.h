@@ -118,13 +118,16 @@ class PairSet {
     int begin;  ///< into `pairs`
     int end;
   };
-  /// The blocks between two sides, each a chain group or a cluster outside every group (side_a <=
-  /// side_b in the encoding: group g is g, cluster c outside groups is num_groups + c). When a side
-  /// is a group and the sides differ, the group's sphere is tested first.
+  /// The blocks between two sides, each a chain group or a cluster outside every group. A side is
+  /// named by a cluster index (a group by its first cluster), side_a <= side_b, so that spans keep
+  /// the cluster order of the blocks. When a side is a group and the sides differ, the group's
+  /// sphere is tested first (unless the other side is on the group's own chain).
   struct Span {
     int side_a;
     int side_b;
-    bool test;  ///< a side is a group and side_a != side_b
+    int group_a;  ///< chain group of side_a, or -1
+    int group_b;
+    bool test;
     int block_begin;
     int block_end;
   };
@@ -154,10 +157,10 @@ struct CollisionWorld::Impl {
   double margins[3] = {0, 0, 0};
 
   PairSetPtr MakePairSet(std::vector<std::pair<int, int>> pairs) const;
-  /// Span side of a cluster (PairSet::Span).
+  /// Span side of a cluster (PairSet::Span): its group's first cluster, or itself.
   int Side(int cluster) const {
     const int g = cluster_group[cluster];
-    return g >= 0 ? g : static_cast<int>(groups.size()) + cluster;
+    return g >= 0 ? groups[g].clusters.front() : cluster;
   }
 };
 
