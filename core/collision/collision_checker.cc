@@ -248,6 +248,10 @@ struct CollisionChecker::State {
       for (int b : frame_bodies[f]) {
         body_world[b] = Apply(p, body_local[b]);
         const int first = body_first_shape[b];
+        if (body_num_shapes[b] == 1) {  // the body's sphere is its shape's (same local centre)
+          shape_center_world[first] = body_world[b];
+          continue;
+        }
         for (int s = first; s < first + body_num_shapes[b]; ++s) {
           shape_center_world[s] = Apply(p, shape_center_local[s]);
         }
@@ -263,6 +267,10 @@ struct CollisionChecker::State {
     for (int b : cl.members) {
       body_world[b] = Apply(p, body_local[b]);
       const int first = body_first_shape[b];
+      if (body_num_shapes[b] == 1) {
+        shape_center_world[first] = body_world[b];
+        continue;
+      }
       for (int s = first; s < first + body_num_shapes[b]; ++s) {
         shape_center_world[s] = Apply(p, shape_center_local[s]);
       }
@@ -291,6 +299,8 @@ struct CollisionChecker::State {
         Mul(r, FromIsometry(shape.local), shape_local[s]);
         shape_center_local[s] = Apply(shape_local[s], shape.sphere_center);
       }
+      // One shape: the body's sphere is the shape's sphere; share its centre exactly.
+      if (body.num_shapes == 1) body_local[b] = shape_center_local[body.first_shape];
     }
     // Spheres about the mean of the member shapes' centres, enclosing every member shape sphere.
     auto enclose = [&](const std::vector<int>& bodies, Eigen::Vector3d& center, double& radius) {
@@ -878,6 +888,7 @@ CollisionChecker::CollisionChecker(CollisionWorldPtr world)
       s.shape_local[i] = FromIsometry(s.w->shapes[i].local);
       s.shape_center_local[i] = Apply(s.shape_local[i], s.w->shapes[i].sphere_center);
     }
+    if (body.num_shapes == 1) s.body_local[b] = s.shape_center_local[body.first_shape];
   }
   const std::size_t nsub = s.w->subs.size();
   const std::size_t nc = clusters.size();
@@ -918,7 +929,7 @@ CollisionChecker::CollisionChecker(CollisionWorldPtr world)
       s.shape_frame[i] = f;
     }
     if (f == nl) {
-      s.body_world[b] = body.center;  // scene objects: world frame, fixed
+      s.body_world[b] = s.body_local[b];  // scene objects: world frame, fixed
       for (int i = body.first_shape; i < body.first_shape + body.num_shapes; ++i) {
         s.shape_center_world[i] = s.shape_center_local[i];
       }
