@@ -34,7 +34,8 @@ add_executable(synergos
   cli/cmd_map.cc
   cli/cmd_synergies.cc
   cli/cmd_evaluate.cc
-  cli/cmd_health.cc)
+  cli/cmd_health.cc
+  cli/cmd_execute.cc)
 target_include_directories(synergos PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(synergos PRIVATE SYNERGOS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(synergos PRIVATE synergos::proto_api synergos_cli_health gRPC::grpc++
@@ -43,3 +44,8 @@ if(SYNERGOS_CLI_YAML_FOUND)
   target_compile_definitions(synergos PRIVATE SYNERGOS_CLI_HAVE_YAML=1)
   target_link_libraries(synergos PRIVATE PkgConfig::SYNERGOS_CLI_YAML)
 endif()
+
+# synergos-controller-sim: a simulated joint controller for the Execution service
+# (docs/execution.md). Public API only, like the CLI.
+add_executable(synergos-controller-sim controller-sim/main.cc)
+target_link_libraries(synergos-controller-sim PRIVATE synergos::proto_api gRPC::grpc++ CLI11::CLI11 Threads::Threads)

@@ -24,7 +24,8 @@ set(SYNERGOS_API_PROTOS
   synergos/v1/planning.proto
   synergos/v1/mapping.proto
   synergos/v1/synergies.proto
-  synergos/v1/evaluation.proto)
+  synergos/v1/evaluation.proto
+  synergos/v1/execution.proto)
 add_library(synergos_proto_api STATIC ${SYNERGOS_API_PROTOS})
 add_library(synergos::proto_api ALIAS synergos_proto_api)
 protobuf_generate(TARGET synergos_proto_api LANGUAGE cpp

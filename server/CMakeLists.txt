@@ -21,6 +21,9 @@ add_library(synergos_server STATIC
   planning_service.cc
   recordings.cc
   mapping_service.cc
+  execution_streams.cc
+  execution_engine.cc
+  execution_service.cc
   server.cc)
 add_library(synergos::server ALIAS synergos_server)
 target_include_directories(synergos_server PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
@@ -30,6 +33,7 @@ target_link_libraries(synergos_server
   PUBLIC synergos::proto_api synergos::robot synergos::scene synergos::collision synergos::synergy
          synergos::synergy_storage synergos::common gRPC::grpc++ gRPC::grpc++_reflection
   PRIVATE synergos::ik synergos::planning synergos::tasks synergos::demo synergos::mapping synergos::learning
+          synergos::execution synergos::trajectory
           nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES} Threads::Threads)
 
 add_executable(synergosd main.cc)

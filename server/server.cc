@@ -82,6 +82,7 @@ void SynergosServer::Start() {
   evaluation_service_ = std::make_unique<EvaluationService>(state_);
   planning_service_ = std::make_unique<PlanningService>(state_);
   mapping_service_ = std::make_unique<MappingService>(state_);
+  execution_service_ = std::make_unique<ExecutionService>(state_);
 
   grpc::EnableDefaultHealthCheckService(true);
   if (config_.reflection) grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -110,6 +111,7 @@ void SynergosServer::Start() {
   builder.RegisterService(evaluation_service_.get());
   builder.RegisterService(planning_service_.get());
   builder.RegisterService(mapping_service_.get());
+  builder.RegisterService(execution_service_.get());
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) {
     throw std::runtime_error("cannot listen on '" + config_.listen + "' (address in use or not valid)");
@@ -151,6 +153,9 @@ void SynergosServer::Shutdown() {
   while ((scheduler_->running() > 0 || scheduler_->queued() > 0) && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
+  // Executions end with a stop and the controller and watch streams finish before gRPC shuts down
+  // (their reactors must be finished for Wait to return).
+  execution_service_->Shutdown();
   server_->Shutdown(std::chrono::system_clock::now());
   scheduler_->Shutdown();
   server_->Wait();

@@ -38,6 +38,7 @@ class SynergosServer {
   std::unique_ptr<EvaluationService> evaluation_service_;
   std::unique_ptr<PlanningService> planning_service_;
   std::unique_ptr<MappingService> mapping_service_;
+  std::unique_ptr<ExecutionService> execution_service_;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
   bool shut_down_ = false;

@@ -1,7 +1,7 @@
 #pragma once
 // The gRPC services: thin adapters that turn a request into core calls and the results into a
 // response (docs/server.md). Each RPC body runs on the scheduler through ServeUnary (call.h).
-// Every RPC of the API is served: Robot, Scene, Planning, Mapping, Synergies and Evaluation.
+// Every RPC of the API is served: Robot, Scene, Planning, Mapping, Synergies, Evaluation and Execution.
 
 #include <map>
 #include <memory>
@@ -13,6 +13,7 @@
 #include "server/model_registry.h"
 #include "server/scene_registry.h"
 #include "synergos/v1/evaluation.grpc.pb.h"
+#include "synergos/v1/execution.grpc.pb.h"
 #include "synergos/v1/mapping.grpc.pb.h"
 #include "synergos/v1/planning.grpc.pb.h"
 #include "synergos/v1/robot.grpc.pb.h"
@@ -136,6 +137,32 @@ class MappingService final : public v1::Mapping::CallbackService {
 
  private:
   ServerState& state_;
+};
+
+class ExecutionEngine;
+
+/// The Execution service (docs/execution.md): controller streams and executions, over the engine
+/// of execution_engine.h.
+class ExecutionService final : public v1::Execution::CallbackService {
+ public:
+  explicit ExecutionService(ServerState& state);
+  ~ExecutionService() override;
+  /// Aborts running executions (with a stop) and ends every stream; before the server shuts down.
+  void Shutdown();
+  grpc::ServerBidiReactor<v1::ControllerMessage, v1::ServerMessage>* Connect(grpc::CallbackServerContext*) override;
+  grpc::ServerUnaryReactor* Execute(grpc::CallbackServerContext*, const v1::ExecuteRequest*,
+                                    v1::ExecuteResponse*) override;
+  grpc::ServerUnaryReactor* GetExecution(grpc::CallbackServerContext*, const v1::GetExecutionRequest*,
+                                         v1::GetExecutionResponse*) override;
+  grpc::ServerWriteReactor<v1::ExecutionEvent>* WatchExecution(grpc::CallbackServerContext*,
+                                                               const v1::WatchExecutionRequest*) override;
+  grpc::ServerUnaryReactor* Stop(grpc::CallbackServerContext*, const v1::StopRequest*, v1::StopResponse*) override;
+  grpc::ServerUnaryReactor* ListControllers(grpc::CallbackServerContext*, const v1::ListControllersRequest*,
+                                            v1::ListControllersResponse*) override;
+
+ private:
+  ServerState& state_;
+  std::unique_ptr<ExecutionEngine> engine_;
 };
 
 /// Fills a ModelSummary (synergies_service.cc; also used by Evaluation).

@@ -23,5 +23,6 @@ void AddMapCommand(CLI::App& app, Commands& commands);
 void AddSynergiesCommands(CLI::App& app, Commands& commands);  // models, likeness, learn
 void AddEvaluateCommand(CLI::App& app, Commands& commands);
 void AddHealthCommand(CLI::App& app, Commands& commands);
+void AddExecuteCommands(CLI::App& app, Commands& commands);  // execute, stop, controllers
 
 }  // namespace synergos::cli

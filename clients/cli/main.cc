@@ -15,7 +15,8 @@ const char* kFooter =
     "Exit codes:\n"
     "  0  ok\n"
     "  1  the call succeeded but the result is negative: no path found, IK unreachable, invalid path,\n"
-    "     frames that failed to map, health not SERVING, a model file refused on reload\n"
+    "     frames that failed to map, health not SERVING, a model file refused on reload, an\n"
+    "     execution ABORTED or STOPPED\n"
     "  2  bad usage: unknown flag, malformed value or request file (nothing was sent)\n"
     "  3  the server refused the request: INVALID_ARGUMENT, NOT_FOUND, FAILED_PRECONDITION (the\n"
     "     message names the field)\n"
@@ -74,6 +75,7 @@ int Run(int argc, char** argv) {
   AddSceneCommands(app, commands);
   AddRobotCommands(app, commands);
   AddHealthCommand(app, commands);
+  AddExecuteCommands(app, commands);
 
   bool json_requested = false;
   for (int i = 1; i < argc; ++i) json_requested = json_requested || std::strcmp(argv[i], "--json") == 0;

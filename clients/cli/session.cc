@@ -137,6 +137,11 @@ v1::Synergies::Stub& Session::synergies() {
   if (!synergies_) synergies_ = v1::Synergies::NewStub(channel());
   return *synergies_;
 }
+v1::Execution::Stub& Session::execution() {
+  if (!execution_) execution_ = v1::Execution::NewStub(channel());
+  return *execution_;
+}
+
 v1::Evaluation::Stub& Session::evaluation() {
   if (!evaluation_) evaluation_ = v1::Evaluation::NewStub(channel());
   return *evaluation_;

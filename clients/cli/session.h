@@ -10,6 +10,7 @@
 
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "synergos/v1/evaluation.grpc.pb.h"
+#include "synergos/v1/execution.grpc.pb.h"
 #include "synergos/v1/mapping.grpc.pb.h"
 #include "synergos/v1/planning.grpc.pb.h"
 #include "synergos/v1/robot.grpc.pb.h"
@@ -106,6 +107,7 @@ class Session {
   v1::Mapping::Stub& mapping();
   v1::Synergies::Stub& synergies();
   v1::Evaluation::Stub& evaluation();
+  v1::Execution::Stub& execution();
   grpc::health::v1::Health::Stub& health();
 
  private:
@@ -122,6 +124,7 @@ class Session {
   std::unique_ptr<v1::Mapping::Stub> mapping_;
   std::unique_ptr<v1::Synergies::Stub> synergies_;
   std::unique_ptr<v1::Evaluation::Stub> evaluation_;
+  std::unique_ptr<v1::Execution::Stub> execution_;
   std::unique_ptr<grpc::health::v1::Health::Stub> health_;
 };
 

@@ -11,6 +11,7 @@ add_executable(synergos-bench
   bench_synergy_tree.cc
   bench_synergy_math.cc
   bench_trajectory.cc
+  bench_trajectory_stream.cc
 )
 target_include_directories(synergos-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(synergos-bench PRIVATE synergos::common synergos::ik synergos::synergy)
@@ -24,5 +25,6 @@ target_link_libraries(synergos-bench PRIVATE ${OMPL_LIBRARIES})
 # bench_rpc starts the real synergosd and calls it through the generated client.
 find_package(gRPC CONFIG REQUIRED)
 target_link_libraries(synergos-bench PRIVATE synergos::proto_api gRPC::grpc++)
-target_compile_definitions(synergos-bench PRIVATE SYNERGOSD_PATH="$<TARGET_FILE:synergosd>")
+target_compile_definitions(synergos-bench PRIVATE SYNERGOSD_PATH="$<TARGET_FILE:synergosd>"
+  SYNERGOS_BENCH_ROBOTS_DIR="${SYNERGOS_ROBOTS_DIR}")
 add_dependencies(synergos-bench synergosd)

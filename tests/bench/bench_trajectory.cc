@@ -18,6 +18,11 @@
 #include "core/trajectory/validate.h"
 #include "tests/bench/bench.h"
 
+namespace synergos::bench {
+/// The streaming part of the suite (bench_trajectory_stream.cc).
+int RunStreamJitterBench(const std::vector<std::string>& args);
+}  // namespace synergos::bench
+
 namespace {
 
 using synergos::trajectory::Profile;
@@ -132,7 +137,8 @@ int RunTrajectoryBench(const std::vector<std::string>& args) {
       synergos::bench::Metric(p + "parameterize_over_sample_time_ratio", t_opt / t_sample);
     }
   }
-  return 0;
+  // Stream jitter of the Execution service at 500 Hz (bench_trajectory_stream.cc).
+  return synergos::bench::RunStreamJitterBench(args);
 }
 
 }  // namespace

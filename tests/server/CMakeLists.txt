@@ -33,3 +33,16 @@ add_test(NAME server_python_client
           --synergosd $<TARGET_FILE:synergosd>
           --proto-dir ${PROJECT_SOURCE_DIR}/proto)
 set_tests_properties(server_python_client PROPERTIES LABELS integration TIMEOUT 180)
+
+# The Execution service with real synergos-controller-sim processes (docs/execution.md).
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(execution_integration_test execution_test.cc)
+target_link_libraries(execution_integration_test PRIVATE synergos::proto_api synergos_test_health synergos::robot
+                                                        nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(execution_integration_test PRIVATE
+  SYNERGOSD_PATH="$<TARGET_FILE:synergosd>"
+  SYNERGOS_CONTROLLER_SIM_PATH="$<TARGET_FILE:synergos-controller-sim>"
+  SYNERGOS_TEST_ROBOTS_DIR="${SYNERGOS_ROBOTS_DIR}")
+add_dependencies(execution_integration_test synergosd synergos-controller-sim)
+add_test(NAME execution_integration_test COMMAND execution_integration_test)
+set_tests_properties(execution_integration_test PROPERTIES LABELS integration TIMEOUT 180)

@@ -91,6 +91,7 @@ class ServerProcess {
 
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   int port() const { return port_; }
+  pid_t pid() const { return pid_; }
   const std::shared_ptr<grpc::Channel>& channel() const { return channel_; }
 
  private:
