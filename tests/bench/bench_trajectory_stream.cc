@@ -130,12 +130,18 @@ int RunStreamJitterBench(const std::vector<std::string>& args) {
   std::vector<double> batch_gaps;
   double last_batch = 0.0;
   bool done = false;
+  std::string execution_id;
   std::thread reader([&] {
     v1::ServerMessage in;
     while (stream->Read(&in)) {
       const double now = Now();
-      if (!in.has_setpoints() || in.setpoints().kind() != v1::SetpointBatch::TRAJECTORY) continue;
+      if (!in.has_setpoints()) continue;
       std::lock_guard<std::mutex> lock(mutex);
+      if (in.setpoints().kind() == v1::SetpointBatch::STOP) {
+        done = true;  // aborted: the status says why
+        continue;
+      }
+      execution_id = in.setpoints().execution_id();
       if (last_batch > 0) batch_gaps.push_back(now - last_batch);
       last_batch = now;
       for (const auto& p : in.setpoints().points()) {
@@ -161,17 +167,19 @@ int RunStreamJitterBench(const std::vector<std::string>& args) {
       }
     }
     for (double v : q) s.mutable_state()->add_positions(v);
+    s.mutable_state()->set_execution_id(execution_id);  // flow control counts on this execution
     return stream->Write(s);
   };
   // Report for a while before executing (fresh heartbeats), then execute at 500 Hz.
+  const double give_up = Now() + 60.0;
   std::thread controller([&] {
     double next = Now();
-    for (;;) {
+    while (Now() < give_up) {
       next += period;
       std::this_thread::sleep_for(std::chrono::duration<double>(std::max(0.0, next - Now())));
       {
         std::lock_guard<std::mutex> lock(mutex);
-        if (done && !point_times.empty() && next > point_times.back() + 0.3) break;
+        if (done && (point_times.empty() || next > point_times.back() + 0.3)) break;
       }
       if (!send_state(next)) break;
     }
@@ -221,7 +229,11 @@ int RunStreamJitterBench(const std::vector<std::string>& args) {
   for (std::size_t k = 0; k < point_times.size(); ++k) {
     if (arrival_minus_due[k] > lookahead) ++late_points;  // arrived after its own time
   }
-  Metric("stream_500hz_state", static_cast<double>(gr.status().state()));
+  if (gr.status().state() != v1::ExecutionStatus::SUCCEEDED) {
+    std::fprintf(stderr, "stream bench: the execution ended %s: %s\n",
+                 v1::ExecutionStatus::State_Name(gr.status().state()).c_str(), gr.status().reason().c_str());
+  }
+  Metric("stream_500hz_succeeded", gr.status().state() == v1::ExecutionStatus::SUCCEEDED ? 1.0 : 0.0);
   Metric("stream_500hz_points", static_cast<double>(point_times.size()));
   Metric("stream_500hz_duration_s", resp.status().duration_s(), "s");
   Metric("stream_500hz_lookahead_ms", lookahead * 1e3, "ms");
@@ -233,5 +245,11 @@ int RunStreamJitterBench(const std::vector<std::string>& args) {
   Metric("stream_500hz_points_after_their_time", static_cast<double>(late_points));
   return 0;
 }
+
+// Also on its own, without the parameterisation part of the suite.
+SYNERGOS_BENCH_SUITE("trajectory-stream",
+                     "stream jitter of the Execution service at 500 Hz on loopback (part of "
+                     "`trajectory`)",
+                     RunStreamJitterBench);
 
 }  // namespace synergos::bench
