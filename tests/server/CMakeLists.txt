@@ -42,7 +42,8 @@ target_link_libraries(execution_integration_test PRIVATE synergos::proto_api syn
 target_compile_definitions(execution_integration_test PRIVATE
   SYNERGOSD_PATH="$<TARGET_FILE:synergosd>"
   SYNERGOS_CONTROLLER_SIM_PATH="$<TARGET_FILE:synergos-controller-sim>"
+  SYNERGOS_CLI_PATH="$<TARGET_FILE:synergos>"
   SYNERGOS_TEST_ROBOTS_DIR="${SYNERGOS_ROBOTS_DIR}")
-add_dependencies(execution_integration_test synergosd synergos-controller-sim)
+add_dependencies(execution_integration_test synergosd synergos-controller-sim synergos)
 add_test(NAME execution_integration_test COMMAND execution_integration_test)
 set_tests_properties(execution_integration_test PROPERTIES LABELS integration TIMEOUT 180)

@@ -608,5 +608,57 @@ TEST_F(ExecutionTest, BadInputNamesTheField) {
   EXPECT_EQ(Controllers().controllers(0).execution_id(), "");
 }
 
+// `synergos execute` / `stop` / `controllers` as a subprocess: output and exit codes (docs/cli.md).
+struct CliRun {
+  int code = -1;
+  std::string out;
+};
+CliRun RunCli(const std::string& address, const std::string& args) {
+  const std::string cmd =
+      std::string(SYNERGOS_CLI_PATH) + " --server " + address + " --no-progress " + args + " 2>&1";
+  CliRun r;
+  std::FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) r.out += buf;
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST_F(ExecutionTest, CliExecuteFollowsToTheEndWithDocumentedExitCodes) {
+  StartSim("left_arm", "left_arm", 125, 0.0);
+  CliRun r = RunCli(server_->address(), "controllers");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("left_arm: 6 joints at 125 Hz"), std::string::npos) << r.out;
+  r = RunCli(server_->address(), "execute --group left_arm --goal ready");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("state:             SUCCEEDED"), std::string::npos) << r.out;
+  // Refused: no such controller (3); a stop of an unknown execution (3).
+  r = RunCli(server_->address(), "execute --group left_arm --goal home --controller nobody");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("controllers[0]"), std::string::npos) << r.out;
+  r = RunCli(server_->address(), "stop exec-999999");
+  EXPECT_EQ(r.code, 3) << r.out;
+  // Accepted without waiting, then stopped: `execute --watch` exits 1 (STOPPED).
+  r = RunCli(server_->address(),
+             "execute --group left_arm --goal home --velocity-scaling 0.3 --no-wait --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json accepted = json::parse(r.out);
+  const std::string id = accepted["execution_id"];
+  // Busy: a second execution is refused (3).
+  r = RunCli(server_->address(), "execute --group left_arm --goal home");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("busy"), std::string::npos) << r.out;
+  r = RunCli(server_->address(), "stop " + id);
+  EXPECT_EQ(r.code, 0) << r.out;
+  r = RunCli(server_->address(), "execute --watch " + id);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("STOPPED: stop requested"), std::string::npos) << r.out;
+  // Usage error: nothing to execute (2).
+  r = RunCli(server_->address(), "execute");
+  EXPECT_EQ(r.code, 2) << r.out;
+}
+
 }  // namespace
 }  // namespace synergos
