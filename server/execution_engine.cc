@@ -205,6 +205,7 @@ grpc::Status ExecutionEngine::Register(ControllerStream* stream, const v1::Regis
   log::Info("[" + request_id + "] controller '" + c.id + "' registered: " + std::to_string(c.joints.size()) +
             " joints at " + Fmt("%g", c.rate_hz) + " Hz");
   controllers_.emplace(c.id, std::move(c));
+  wake_.notify_all();
   return grpc::Status::OK;
 }
 
@@ -436,7 +437,11 @@ void ExecutionEngine::Loop() {
     next += period;
     const auto now_tp = std::chrono::steady_clock::now();
     if (next < now_tp) next = now_tp;  // late (loaded machine): do not try to catch up
-    wake_.wait_until(lock, next, [this] { return stopping_; });
+    // Idle (no controller, nothing to settle): wake every 20 ms or when a controller registers.
+    bool idle = controllers_.empty();
+    for (const auto& [id, e] : executions_) idle = idle && e->settled;
+    if (idle) next = std::max(next, now_tp + std::chrono::milliseconds(20));
+    wake_.wait_until(lock, next, [this, idle] { return stopping_ || (idle && !controllers_.empty()); });
     if (stopping_) break;
     Tick(Now());
   }
