@@ -20,10 +20,10 @@ build_pkgs=(
 test_pkgs=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liburdfdom-tools ompl-demos
-  python3-grpcio python3-numpy python3-matplotlib
+  python3-grpcio python3-numpy python3-matplotlib python3-yaml
 )
 deploy_pkgs=(
-  podman buildah runc debootstrap nginx
+  podman buildah runc catatonit debootstrap nginx openssl
 )
 
 groups=("$@")
