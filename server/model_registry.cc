@@ -1,6 +1,9 @@
 #include "server/model_registry.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <system_error>
 
@@ -61,6 +64,11 @@ ModelEntryPtr ModelRegistry::Parse(const std::string& name, const std::string& b
 }
 
 ModelEntryPtr ModelRegistry::Find(const std::string& name, const std::string& field) const {
+  RefreshIfChanged();
+  return FindNoRefresh(name, field);
+}
+
+ModelEntryPtr ModelRegistry::FindNoRefresh(const std::string& name, const std::string& field) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = models_.find(name);
   if (it == models_.end()) throw NotFound(field + ": no model '" + name + "'");
@@ -68,6 +76,7 @@ ModelEntryPtr ModelRegistry::Find(const std::string& name, const std::string& fi
 }
 
 std::vector<ModelEntryPtr> ModelRegistry::List() const {
+  RefreshIfChanged();
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<ModelEntryPtr> out;
   for (const auto& kv : models_) out.push_back(kv.second);
@@ -79,8 +88,62 @@ std::size_t ModelRegistry::size() const {
   return models_.size();
 }
 
+std::vector<std::int64_t> ModelRegistry::FolderStamps() const {
+  std::vector<std::int64_t> out;
+  for (const std::string* dir : {&defaults_dir_, &models_dir_}) {
+    struct stat st {};
+    if (dir->empty() || ::stat(dir->c_str(), &st) != 0) {
+      out.push_back(-1);
+    } else {
+      out.push_back(static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec);
+    }
+  }
+  return out;
+}
+
+void ModelRegistry::RefreshIfChanged() const {
+  const std::vector<std::int64_t> now_stamps = FolderStamps();
+  {
+    std::lock_guard<std::mutex> lock(stamps_mutex_);
+    if (!stamps_.empty() && stamps_ == now_stamps) return;
+  }
+  // Reload changes the registry's contents, not what it promises: Find and List stay logically const.
+  auto* self = const_cast<ModelRegistry*>(this);
+  std::lock_guard<std::mutex> writer(write_mutex_);
+  {
+    // Another caller may have re-read the folders while this one waited for the lock.
+    std::lock_guard<std::mutex> lock(stamps_mutex_);
+    if (!stamps_.empty() && stamps_ == FolderStamps()) return;
+  }
+  const LoadReport report = self->ReloadLocked(/*only_changed_files=*/true);
+  for (const std::string& n : report.added) log::Info("model store: added '" + n + "'");
+  for (const std::string& n : report.replaced) log::Info("model store: replaced '" + n + "'");
+  for (const std::string& n : report.removed) log::Info("model store: removed '" + n + "'");
+  for (const std::string& r : report.refused) log::Warn("model store: refused " + r);
+}
+
 ModelRegistry::LoadReport ModelRegistry::Reload() {
   std::lock_guard<std::mutex> writer(write_mutex_);
+  return ReloadLocked(/*only_changed_files=*/false);
+}
+
+ModelRegistry::LoadReport ModelRegistry::ReloadLocked(bool only_changed_files) {
+  // The stamps are taken before reading: a change during the read makes the next call read again.
+  // A folder changed within the last second may change again within the file system's timestamp
+  // granularity without a visible difference, so such a stamp is not trusted (the next call reads
+  // again until it is older).
+  std::vector<std::int64_t> stamps = FolderStamps();
+  const std::int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                  std::chrono::system_clock::now().time_since_epoch())
+                                  .count();
+  for (const std::int64_t t : stamps) {
+    if (t >= 0 && now_ns - t < 1000000000) stamps.clear();
+    if (stamps.empty()) break;
+  }
+  {
+    std::lock_guard<std::mutex> lock(stamps_mutex_);
+    stamps_ = stamps;
+  }
   LoadReport report;
   // name -> (path, source); the models directory overrides the shipped defaults.
   std::map<std::string, std::pair<std::string, std::string>> files;
@@ -105,6 +168,7 @@ ModelRegistry::LoadReport ModelRegistry::Reload() {
   if (!same) scan(defaults_dir_, "defaults");
   scan(models_dir_, "models_dir");
 
+  std::map<std::string, FileStamp> files_seen;
   std::map<std::string, ModelEntryPtr> next;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -113,9 +177,31 @@ ModelRegistry::LoadReport ModelRegistry::Reload() {
   for (const auto& [name, where] : files) {
     const auto& [path, source] = where;
     try {
-      const std::string bytes = ReadFile(path);
+      struct stat st {};
+      FileStamp stamp;
+      if (::stat(path.c_str(), &st) == 0) {
+        stamp = {static_cast<std::uint64_t>(st.st_ino), static_cast<std::int64_t>(st.st_size),
+                 static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec, ""};
+      }
       const auto old = next.find(name);
-      if (old != next.end() && old->second->sha256 == Sha256Hex(bytes)) continue;
+      const auto seen = files_seen_.find(name);
+      // A refresh skips a file whose inode, size and time are those of the last read (an atomic
+      // replace is a new inode).
+      if (only_changed_files && old != next.end() && seen != files_seen_.end() &&
+          !seen->second.sha256.empty() && seen->second.inode == stamp.inode &&
+          seen->second.size == stamp.size && seen->second.mtime_ns == stamp.mtime_ns) {
+        files_seen[name] = seen->second;
+        continue;
+      }
+      const std::string bytes = ReadFile(path);
+      const std::string sha = Sha256Hex(bytes);
+      const bool file_changed = seen == files_seen_.end() || seen->second.sha256 != sha;
+      stamp.sha256 = sha;
+      files_seen[name] = stamp;
+      if (old != next.end() && old->second->sha256 == sha) continue;
+      // A refresh replaces a model only for a file that changed since the last read, so an upload kept
+      // in memory (persist = false) under the name of an unchanged file stays.
+      if (only_changed_files && old != next.end() && !file_changed) continue;
       ModelEntryPtr parsed = Parse(name, bytes, path);
       auto entry = std::const_pointer_cast<ModelEntry>(parsed);
       entry->source = source;
@@ -139,6 +225,7 @@ ModelRegistry::LoadReport ModelRegistry::Reload() {
       ++it;
     }
   }
+  files_seen_ = std::move(files_seen);
   std::lock_guard<std::mutex> lock(mutex_);
   models_ = std::move(next);
   return report;
@@ -147,6 +234,7 @@ ModelRegistry::LoadReport ModelRegistry::Reload() {
 std::pair<ModelEntryPtr, bool> ModelRegistry::Put(const std::string& name, const std::string& bytes,
                                                   bool replace, bool persist) {
   CheckName(name, "name");
+  RefreshIfChanged();
   std::lock_guard<std::mutex> writer(write_mutex_);
   ModelEntryPtr old;
   {
@@ -182,8 +270,9 @@ std::pair<ModelEntryPtr, bool> ModelRegistry::Put(const std::string& name, const
 }
 
 bool ModelRegistry::Delete(const std::string& name, bool delete_file) {
+  RefreshIfChanged();
   std::lock_guard<std::mutex> writer(write_mutex_);
-  ModelEntryPtr old = Find(name);
+  ModelEntryPtr old = FindNoRefresh(name, "name");
   bool deleted = false;
   if (delete_file && old->source == "models_dir" && !old->path.empty()) {
     std::error_code ec;

@@ -4,6 +4,11 @@
 // PutModel, DeleteModel and ReloadModels. Files are <name>.synm, written atomically by
 // core/synergy/storage.h. Entries are immutable: a replace publishes a new entry, and calls that
 // hold the old one keep using it.
+//
+// Shared model store: several servers may use one models directory (replicas behind a proxy). Every
+// Find and List first looks at the folders' modification times (one stat each) and re-reads them when
+// a file was added, replaced (atomically, by rename) or removed since the last read, so a model that
+// one replica writes is used by the others on their next call (docs/deploy.md, "Shared model store").
 
 #include <cstdint>
 #include <map>
@@ -46,6 +51,10 @@ class ModelRegistry {
   /// that fails to load is reported in `refused` and changes nothing.
   LoadReport Reload();
 
+  /// Reloads when a folder's modification time changed since the last Reload (or is too recent to
+  /// tell a later change apart); otherwise does nothing. Find and List call it.
+  void RefreshIfChanged() const;
+
   /// @throws NotFound naming `field` and the model.
   ModelEntryPtr Find(const std::string& name, const std::string& field = "name") const;
   std::vector<ModelEntryPtr> List() const;  ///< sorted by name
@@ -66,13 +75,26 @@ class ModelRegistry {
 
  private:
   ModelEntryPtr Parse(const std::string& name, const std::string& bytes, const std::string& origin) const;
+  // write_mutex_ held. `only_changed_files`: replace a model only when its file changed since the last
+  // read (the refresh); otherwise whenever the file differs from the model held (Reload).
+  LoadReport ReloadLocked(bool only_changed_files);
+  ModelEntryPtr FindNoRefresh(const std::string& name, const std::string& field) const;
+  std::vector<std::int64_t> FolderStamps() const;  // mtimes (ns) of both folders, -1 when missing
 
   robot::RobotModelPtr robot_;
   std::string defaults_dir_;
   std::string models_dir_;
   mutable std::mutex mutex_;
   std::map<std::string, ModelEntryPtr> models_;
-  std::mutex write_mutex_;  // serialises Put/Delete/Reload against each other
+  mutable std::mutex write_mutex_;  // serialises Put/Delete/Reload against each other
+  mutable std::mutex stamps_mutex_;
+  struct FileStamp {
+    std::uint64_t inode = 0;
+    std::int64_t size = -1, mtime_ns = -1;
+    std::string sha256;
+  };
+  std::map<std::string, FileStamp> files_seen_;  // name -> its file at the last read
+  std::vector<std::int64_t> stamps_;  // FolderStamps() seen by the last Reload; empty: reload next time
 };
 
 }  // namespace synergos::server

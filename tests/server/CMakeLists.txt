@@ -33,3 +33,6 @@ add_test(NAME server_python_client
           --synergosd $<TARGET_FILE:synergosd>
           --proto-dir ${PROJECT_SOURCE_DIR}/proto)
 set_tests_properties(server_python_client PROPERTIES LABELS integration TIMEOUT 180)
+
+# The model registry over a models directory shared by replicas (no server process).
+synergos_test(NAME model_registry_test SOURCES model_registry_test.cc DEPS synergos::server)
