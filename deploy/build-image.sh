@@ -126,4 +126,6 @@ podman build "${quiet_flag[@]}" --format docker --network=none --layers --build-
   exit 1
 }
 [ "$quiet" = 1 ] || grep -E '^(STEP|COMMIT|-->)' "$context/build.log" | sed 's/^/  /'
+# Earlier builds of the image left untagged: removed (only this image's, by its label).
+podman image prune -f --filter "label=org.opencontainers.image.title=synergos" >/dev/null 2>&1 || true
 say "image $tag ready ($(podman image inspect --format '{{.Size}}' "$tag" | awk '{printf "%.0f MB", $1/1e6}'), built in $(( $(date +%s) - start )) s)"

@@ -1,6 +1,7 @@
 #pragma once
 // Starts the real synergosd as a child process on a free loopback port (port 0, the bound port read
-// back from --port-file) and waits until its health service reports SERVING.
+// back from --port-file) and waits until its health service reports SERVING. The environment variable
+// SYNERGOS_TEST_SYNERGOSD names a replacement taking synergosd's flags (tests/deploy: the image).
 
 #include <grpcpp/grpcpp.h>
 #include <signal.h>
@@ -35,7 +36,11 @@ class ServerProcess {
   ServerProcess(const std::string& models_dir, const std::vector<std::string>& extra) {
     dir_ = MakeTempDir("synergosd-test");
     const std::string port_file = dir_ + "/port";
-    std::vector<std::string> args = {SYNERGOSD_PATH, "--listen", "127.0.0.1:0", "--port-file", port_file,
+    // SYNERGOS_TEST_SYNERGOSD replaces the binary with a program taking the same flags: the
+    // container tests (tests/deploy) run this suite against synergosd in its image that way.
+    const char* replacement = std::getenv("SYNERGOS_TEST_SYNERGOSD");
+    const std::string binary = replacement != nullptr && *replacement != '\0' ? replacement : SYNERGOSD_PATH;
+    std::vector<std::string> args = {binary, "--listen", "127.0.0.1:0", "--port-file", port_file,
                                      "--models-dir", models_dir, "--log-level", "warn"};
     args.insert(args.end(), extra.begin(), extra.end());
     pid_ = ::fork();
