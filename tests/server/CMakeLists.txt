@@ -47,3 +47,6 @@ target_compile_definitions(execution_integration_test PRIVATE
 add_dependencies(execution_integration_test synergosd synergos-controller-sim synergos)
 add_test(NAME execution_integration_test COMMAND execution_integration_test)
 set_tests_properties(execution_integration_test PROPERTIES LABELS integration TIMEOUT 180)
+
+# The model registry over a models directory shared by replicas (no server process).
+synergos_test(NAME model_registry_test SOURCES model_registry_test.cc DEPS synergos::server)
