@@ -326,6 +326,8 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
       rep.tree_nodes = data.numVertices();
     }
     rep.collision_checks = checker.collision_checks();
+    rep.valid_motions = static_cast<std::int64_t>(si->getMotionValidator()->getValidMotionCount());
+    rep.invalid_motions = static_cast<std::int64_t>(si->getMotionValidator()->getInvalidMotionCount());
     if (rep.solved) {
       auto& path = static_cast<og::PathGeometric&>(*pdef->getSolutionPath());
       Eigen::VectorXd q(map->group_size());
@@ -399,6 +401,10 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
   result.cost = win.report.cost;
   result.iterations = win.report.iterations;
   result.tree_nodes = win.report.tree_nodes;
+  if (win.report.valid_motions + win.report.invalid_motions > 0) {
+    result.valid_motion_rate = static_cast<double>(win.report.valid_motions) /
+                               static_cast<double>(win.report.valid_motions + win.report.invalid_motions);
+  }
 
   // q_start -> q'_start + plan + q'_goal -> q_goal (Fig 4.3). For RRTConnect the plan's ends are
   // q_start and q_goal themselves (up to the SO2 wrap of a continuous joint).

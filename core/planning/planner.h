@@ -163,6 +163,10 @@ struct InstanceReport {
   std::int64_t iterations = 0;
   std::int64_t tree_nodes = 0;
   std::int64_t collision_checks = 0;
+  /// Straight motions the instance's motion validator found valid / invalid (the thesis's
+  /// "valid motion rate" is valid / (valid + invalid): iterations whose motion was collision-free).
+  std::int64_t valid_motions = 0;
+  std::int64_t invalid_motions = 0;
   double search_seconds = 0.0;  ///< from this instance's start to its return
   /// From the moment the race was won (or the job stopped) to this instance's return, s; -1 when
   /// it finished on its own.
@@ -207,6 +211,9 @@ struct PlanningResult {
   std::int64_t query_collision_checks = 0;
   int num_valid_queries = 0;   ///< collected by the query procedure (<= N_c)
   int num_query_attempts = 0;  ///< candidates drawn or visited
+  /// The winner's valid / (valid + invalid) motions (InstanceReport), in [0, 1]; -1 without a
+  /// winner or without motions.
+  double valid_motion_rate = -1.0;
   std::vector<InstanceReport> instances;
 };
 

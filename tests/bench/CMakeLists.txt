@@ -11,6 +11,8 @@ add_executable(synergos-bench
   bench_synergy_tree.cc
   bench_synergy_math.cc
   bench_trajectory.cc
+  bench_thesis.cc
+  experiment_log.cc
 )
 target_include_directories(synergos-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(synergos-bench PRIVATE synergos::common synergos::ik synergos::synergy)
@@ -18,6 +20,8 @@ target_link_libraries(synergos-bench PRIVATE synergos::collision synergos::robot
 target_link_libraries(synergos-bench PRIVATE synergos::mapping)
 target_link_libraries(synergos-bench PRIVATE synergos::planning)
 target_link_libraries(synergos-bench PRIVATE synergos::trajectory)
+# bench_thesis: task files, model files and the task-set sampling of the server (server/goals.h).
+target_link_libraries(synergos-bench PRIVATE synergos::tasks synergos::synergy_storage synergos::server)
 # bench_hd drives OMPL directly (the planar arm of Fig 4.8).
 target_include_directories(synergos-bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(synergos-bench PRIVATE ${OMPL_LIBRARIES})
@@ -26,3 +30,11 @@ find_package(gRPC CONFIG REQUIRED)
 target_link_libraries(synergos-bench PRIVATE synergos::proto_api gRPC::grpc++)
 target_compile_definitions(synergos-bench PRIVATE SYNERGOSD_PATH="$<TARGET_FILE:synergosd>")
 add_dependencies(synergos-bench synergosd)
+
+# The thesis harness writes logs that OMPL's own ompl_benchmark_statistics reads (a few seconds).
+if(SYNERGOS_BUILD_TESTS)
+  add_test(NAME thesis_harness_smoke
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/thesis_smoke.sh $<TARGET_FILE:synergos-bench>
+                   ${PROJECT_SOURCE_DIR}/robots ${CMAKE_CURRENT_BINARY_DIR}/thesis_smoke)
+  set_tests_properties(thesis_harness_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS bench)
+endif()

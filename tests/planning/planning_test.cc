@@ -317,6 +317,12 @@ TEST_P(PlanningScenes, BothPlannersSolveDeterministically) {
     EXPECT_GT(a.tree_nodes, 0);
     EXPECT_GT(a.metrics.joint_motion_rad, 0.0);
     EXPECT_GE(a.metrics.fraction_in_box, 0.0);
+    // The winner checked motions (at least the connecting one was valid); the rate is theirs.
+    const InstanceReport& w = a.instances[static_cast<std::size_t>(a.winning_instance)];
+    ASSERT_GT(w.valid_motions, 0);
+    EXPECT_DOUBLE_EQ(a.valid_motion_rate, static_cast<double>(w.valid_motions) /
+                                              static_cast<double>(w.valid_motions + w.invalid_motions));
+    EXPECT_EQ(a.valid_motion_rate, b.valid_motion_rate);
     if (std::string(id) == kZosRrtConnect) {
       // Fig 4.3: q_start -> q'_start and q'_goal -> q_goal leave B_k, the plan between does not.
       for (std::size_t i = 1; i + 1 < a.path.size(); ++i) {

@@ -1,0 +1,1577 @@
+// synergos-bench thesis: the experiments of thesis chapters 4 and 5 (docs/experiments.md), each run
+// with the synergy planners and the stock OMPL planners on the same scenes, the same checker, the
+// same queries and the same racing. Per experiment an OMPL benchmark log (<out>/<name>.log, the
+// format of ompl::tools::Benchmark that `ompl_benchmark_statistics` reads) and a section of the
+// markdown report <out>/report.md with the thesis's figures beside ours.
+//
+// Usage: synergos-bench thesis [--robots DIR] [--out DIR] [--runs N] [--full] [--smoke]
+//                              [--only NAME[,NAME...]]
+//        synergos-bench table4_2 | table4_5 | table4_6 | table4_8 | table4_9 | table4_10 | table5_1
+//                       [same flags]
+//   default (quick): few runs per configuration, time limits min(thesis, 10 s), anytime planners
+//   (RRT*, HD-RRT*) stopped at 2 s; --full: the thesis's 100 runs and time limits; --smoke: one or
+//   two runs with short caps (the ctest check of the harness).
+
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/objectives/VFUpstreamCriterionOptimizationObjective.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <random>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/collision/collision_checker.h"
+#include "core/collision/collision_world.h"
+#include "core/common/error.h"
+#include "core/planning/first_order.h"
+#include "core/planning/fos_kpiece.h"
+#include "core/planning/group_checker.h"
+#include "core/planning/hd_rrtstar.h"
+#include "core/planning/ompl_bridge.h"
+#include "core/planning/planner.h"
+#include "core/planning/potential_field.h"
+#include "core/planning/thread_pool.h"
+#include "core/planning/vf_rrt.h"
+#include "core/robot/robot_model.h"
+#include "core/scene/scene.h"
+#include "core/synergy/basis.h"
+#include "core/synergy/box.h"
+#include "core/synergy/human_likeness.h"
+#include "core/synergy/storage.h"
+#include "core/synergy/vector_field.h"
+#include "core/tasks/random.h"
+#include "core/tasks/sampling.h"
+#include "core/tasks/task_file.h"
+#include "server/goals.h"
+#include "tests/bench/bench.h"
+#include "tests/bench/experiment_log.h"
+#include "tests/planning/fos_examples.h"
+#include "tests/planning/planar_arm.h"
+
+namespace synergos::bench {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+namespace fx = planning::fos_examples;
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string Num3(double v) {
+  if (std::isnan(v)) return "–";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+// ---- options ------------------------------------------------------------------------------
+
+enum class Mode { kQuick, kFull, kSmoke };
+
+struct Options {
+  std::string robots = "robots";
+  std::string out = "thesis-results";
+  Mode mode = Mode::kQuick;
+  int runs = 0;  // 0: the mode's default
+  std::set<std::string> only;
+
+  // Runs of an experiment whose quick default is `quick` (full: the thesis's 100, smoke: 1-2).
+  int Runs(int quick, int smoke = 1) const {
+    if (runs > 0) return runs;
+    return mode == Mode::kFull ? 100 : mode == Mode::kSmoke ? smoke : quick;
+  }
+  // Time limit of a planner that stops at its first solution.
+  double Limit(double thesis_s, double smoke_s = 1.0) const {
+    return mode == Mode::kFull    ? thesis_s
+           : mode == Mode::kSmoke ? std::min(thesis_s, smoke_s)
+                                  : std::min(thesis_s, 10.0);
+  }
+  // Time limit of an anytime planner (runs to the limit).
+  double AnytimeLimit(double thesis_s, double quick_s = 2.0) const {
+    return mode == Mode::kFull    ? thesis_s
+           : mode == Mode::kSmoke ? std::min(thesis_s, 0.3)
+                                  : std::min(thesis_s, quick_s);
+  }
+  const char* ModeName() const {
+    return mode == Mode::kFull ? "full" : mode == Mode::kSmoke ? "smoke" : "quick";
+  }
+};
+
+// ---- shared MADAR context ---------------------------------------------------------------------
+
+struct Madar {
+  robot::RobotModelPtr model;
+  Eigen::VectorXd home;  // full state
+  Eigen::VectorXd home_arms, ready_arms;
+  std::string robots;
+  std::map<std::string, synergy::SynergyModel> models;
+
+  const synergy::SynergyModel& Model(const std::string& name) {
+    auto it = models.find(name);
+    if (it == models.end()) {
+      it = models.emplace(name, synergy::LoadModel(robots + "/madar/models/" + name + ".synm")).first;
+    }
+    return it->second;
+  }
+  std::shared_ptr<const synergy::SynergyBox> Box(const std::string& name) {
+    const synergy::SynergyModel& m = Model(name);
+    if (!m.zero_order) throw FailedPrecondition("model " + name + " has no zero-order synergies");
+    return std::make_shared<const synergy::SynergyBox>(m.zero_order->Box());
+  }
+  std::shared_ptr<const synergy::SynergyTree> Tree(const std::string& name) {
+    const synergy::SynergyModel& m = Model(name);
+    if (!m.synergy_tree) throw FailedPrecondition("model " + name + " has no synergy tree");
+    return std::make_shared<const synergy::SynergyTree>(*m.synergy_tree);
+  }
+};
+
+Madar LoadMadar(const std::string& robots) {
+  Madar m;
+  m.robots = robots;
+  m.model = robot::RobotModel::Load(robots + "/madar/madar.urdf", robots + "/madar/madar.groups.xml");
+  const robot::Group& arms = m.model->FindGroup("arms");
+  m.home = m.model->HomeState();
+  Eigen::VectorXd ready = m.home;
+  const auto& rs = m.model->FindNamedState("ready");
+  m.model->SetGroupValues(m.model->FindGroup(rs.group), rs.values, ready);
+  m.home_arms = m.model->GetGroupValues(arms, m.home);
+  m.ready_arms = m.model->GetGroupValues(arms, ready);
+  return m;
+}
+
+double JointMotion(const std::vector<Eigen::VectorXd>& path) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) sum += (path[i + 1] - path[i]).lpNorm<1>();
+  return sum;
+}
+
+// H and U of a path against the reference field (the Free-movement synergy tree: the thesis's H
+// reference of Table 4.7 and its general-purpose field f_F).
+void PathQuality(const synergy::SynergyTree* reference, const std::vector<Eigen::VectorXd>& path,
+                 RunRecord& r) {
+  if (reference == nullptr || path.size() < 2 || JointMotion(path) <= 0) return;
+  r[Prop::kHumanLikeness] = synergy::HumanLikeness(*reference, path);
+  r[Prop::kUpstream] = synergy::UpstreamCriterion(*reference, path);
+}
+
+// A PlanningResult as one log row.
+RunRecord Record(const planning::PlanningResult& res, double sampling_seconds,
+                 const synergy::SynergyTree* reference) {
+  RunRecord r;
+  const bool solved = res.status == planning::PlanningStatus::kSolved;
+  r[Prop::kTime] = sampling_seconds + res.total_seconds;
+  r[Prop::kSolved] = solved ? 1 : 0;
+  r[Prop::kStatus] = static_cast<double>(static_cast<int>(res.status));
+  r[Prop::kSamplingTime] = sampling_seconds;
+  r[Prop::kQueryTime] = res.query_seconds;
+  r[Prop::kSearchTime] = res.search_seconds;
+  r[Prop::kCollisionChecks] = static_cast<double>(res.collision_checks);
+  r[Prop::kValidQueries] = res.num_valid_queries;
+  if (!solved) return r;
+  r[Prop::kIterations] = static_cast<double>(res.iterations);
+  r[Prop::kTreeNodes] = static_cast<double>(res.tree_nodes);
+  r[Prop::kLength] = res.metrics.joint_motion_rad;
+  if (res.metrics.fraction_in_box >= 0) r[Prop::kFractionInBox] = res.metrics.fraction_in_box;
+  if (res.valid_motion_rate >= 0) r[Prop::kValidMotionRate] = res.valid_motion_rate;
+  if (res.cost >= 0) r[Prop::kCost] = res.cost;
+  if (res.winning_instance >= 0) {
+    const double first = res.instances[static_cast<std::size_t>(res.winning_instance)].first_solution_seconds;
+    if (first >= 0) r[Prop::kFirstSolutionTime] = first;
+  }
+  PathQuality(reference, res.path, r);
+  return r;
+}
+
+std::vector<std::pair<std::string, std::string>> RequestSettings(const planning::PlanningRequest& q,
+                                                                 const std::string& model) {
+  return {{"planner", q.planner},
+          {"synergy_model", model},
+          {"box_k", q.box ? std::to_string(q.box->dimension()) : std::string("none")},
+          {"instances", std::to_string(q.params.instances)},
+          {"num_sampled_queries", std::to_string(q.params.query.num_sampled_queries)},
+          {"range", std::to_string(q.params.range)},
+          {"motion_resolution_rad", std::to_string(q.params.motion_resolution_rad)},
+          {"allowed_time", std::to_string(q.allowed_time)}};
+}
+
+// ---- Table 4.2: ZOS-RRTConnect on the thesis tasks ------------------------------------------
+
+// The links carried by `link` (itself included): the hand of a flange.
+std::vector<std::string> LinksCarriedBy(const robot::RobotModel& robot, const std::string& link) {
+  const int root = robot.FindLink(link);
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < robot.links().size(); ++i) {
+    for (int l = static_cast<int>(i); l >= 0;) {
+      if (l == root) {
+        out.push_back(robot.links()[i].name);
+        break;
+      }
+      const int j = robot.links()[static_cast<std::size_t>(l)].parent_joint;
+      if (j < 0) break;
+      l = robot.joints()[static_cast<std::size_t>(j)].parent_link;
+    }
+  }
+  return out;
+}
+
+// The task's world: its scene without the task's objects (their poses are sampled per query, one
+// world serves every query), the grasped objects attached to the flanges at their grasp (the
+// thesis: "the manipulated objects are considered to be firmly grasped ... part of the last arm
+// links"), the hand's links allowed to touch them.
+struct TaskWorld {
+  tasks::Task task;
+  collision::CollisionWorldPtr world;
+  std::vector<std::string> attached;
+};
+
+TaskWorld BuildTaskWorld(const Madar& m, const std::string& task_name) {
+  TaskWorld tw;
+  tw.task = tasks::LoadTask(m.robots + "/madar/tasks/" + task_name + ".json");
+  const tasks::Task& task = tw.task;
+  const scene::ScenePtr loaded = scene::Scene::Load(task.scene_path);
+  std::vector<scene::SceneChange> changes;
+  tasks::TaskRng rng(7);
+  const tasks::TaskPoses poses = tasks::SampleTaskPoses(task, rng);
+  std::set<std::string> handled;
+  for (tasks::Hand hand : {tasks::Hand::kLeft, tasks::Hand::kRight}) {
+    const tasks::HandTarget& target = poses.start.hand(hand);
+    if (!target.present || target.grasp.empty()) continue;
+    const tasks::Grasp* grasp = task.FindGrasp(target.grasp);
+    const tasks::TaskObject* object = task.FindObject(grasp->object);
+    const std::string flange = std::string(tasks::HandName(hand)) + "_flange";
+    const Eigen::Isometry3d link_pose = target.flange_world.inverse() * poses.start.objects.at(object->name);
+    const std::vector<std::string> touch = LinksCarriedBy(*m.model, flange);
+    if (object->in_scene) {
+      changes.push_back(scene::SceneChange::Attach(object->scene_object, flange, link_pose, touch));
+    } else {
+      auto o = std::make_shared<scene::Object>();
+      o->name = object->name;
+      o->pose = link_pose;
+      const tasks::ShapeSpec& s = object->shape;
+      scene::ObjectShape shape;
+      shape.geometry = s.type == "box"        ? scene::Geometry::Box(s.size)
+                       : s.type == "cylinder" ? scene::Geometry::Cylinder(s.radius, s.length)
+                                              : scene::Geometry::Sphere(s.radius);
+      o->shapes.push_back(shape);
+      changes.push_back(scene::SceneChange::AttachNew(o, flange, touch));
+    }
+    handled.insert(object->in_scene ? object->scene_object : object->name);
+    tw.attached.push_back(object->name + " on " + flange);
+  }
+  // The table scene holds the objects of every table task at nominal places inside the other
+  // tasks' areas: only the furniture stays.
+  for (const scene::ObjectPtr& o : loaded->objects()) {
+    if (o->name != "table" && !handled.count(o->name)) changes.push_back(scene::SceneChange::Remove(o->name));
+  }
+  tw.world = collision::CollisionWorld::Build(m.model, loaded->Apply(changes));
+  return tw;
+}
+
+struct TaskConfig {
+  std::string label;
+  std::string model;  // "" = no synergies (RRTConnect in C, the query selection with the task's own box)
+  ThesisFigures thesis;
+};
+
+// Thesis Table 4.2: averages of 100 runs (time in s, in-B_k and valid motions as fractions).
+ThesisFigures T42(double time, double nodes, double length, double valid, double checks, double in_box) {
+  return {{Prop::kSolved, 1.0},
+          {Prop::kTime, time},
+          {Prop::kTreeNodes, nodes},
+          {Prop::kLength, length},
+          {Prop::kValidMotionRate, valid},
+          {Prop::kCollisionChecks, checks},
+          {Prop::kFractionInBox, in_box}};
+}
+
+std::vector<TaskConfig> Table42Configs(const std::string& task) {
+  // Columns of Table 4.2: none, Assembly, Pouring, Box, Free-movement synergies; plus the LEGO
+  // assembly recordings (the real assembly demonstrations) as synergies of every task.
+  std::map<std::string, std::vector<ThesisFigures>> thesis = {
+      {"assembly",
+       {T42(8.293, 6.27, 3.761, 0.8034, 65.28, 0.0), T42(4.205, 4.02, 2.112, 1.0, 22.01, 0.8991),
+        T42(6.209, 4.49, 2.343, 1.0, 35.02, 0.8983), T42(7.342, 5.04, 2.954, 1.0, 45.08, 0.9009),
+        T42(6.654, 4.95, 2.691, 0.9777, 37.71, 0.9062)}},
+      {"pouring",
+       {T42(12.731, 8.50, 5.835, 0.8464, 161.76, 0.0), T42(8.466, 6.12, 4.012, 1.0, 61.43, 0.8949),
+        T42(4.099, 4.00, 2.240, 1.0, 19.17, 0.8743), T42(6.525, 4.85, 2.608, 1.0, 37.21, 0.8553),
+        T42(10.300, 6.93, 4.859, 1.0, 72.92, 0.9207)}},
+      {"box",
+       {T42(14.314, 11.70, 9.186, 0.8175, 212.76, 0.0), T42(9.388, 8.05, 5.868, 0.9580, 85.16, 0.9383),
+        T42(8.323, 6.39, 4.773, 1.0, 64.61, 0.8111), T42(4.622, 4.04, 3.603, 1.0, 30.49, 0.9557),
+        T42(10.336, 8.84, 6.624, 0.9878, 123.66, 0.9493)}},
+  };
+  const std::vector<ThesisFigures> none(5);
+  const std::vector<ThesisFigures>& t = thesis.count(task) ? thesis[task] : none;
+  std::vector<TaskConfig> c = {{"no synergies (RRTConnect in C)", "", t[0]},
+                               {"no synergies, queries without B_k (RRTConnect in C)", "-", {}},
+                               {"Assembly synergies", "assembly", t[1]},
+                               {"Pouring synergies", "pouring", t[2]},
+                               {"Box synergies", "box", t[3]},
+                               {"Free-movement synergies", "free_movement", t[4]},
+                               {"recorded LEGO assembly synergies", "lego_assembly_recorded", {}}};
+  if (task == "bottle") {
+    // Section 4.2.3: the non-demonstrated Bottle task, solved with the Assembly synergies.
+    c = {c[0], c[1], c[2], c[5], c[6]};
+  }
+  return c;
+}
+
+// Why queries are (not) found: per side, the IK-reachable candidates, those valid at the planning
+// margin (with the most frequent contacts of the others) and, per model, those whose projection
+// onto B_k and the segment to it are collision-free (conditions (a)-(b) of Section 4.2.2).
+std::string CandidateDiagnostics(Madar& m, const TaskWorld& tw, const server::TaskSets& sets,
+                                 const Eigen::VectorXd& start_state, const std::vector<std::string>& models) {
+  const robot::Group& arms = m.model->FindGroup("arms");
+  planning::GroupChecker gc(tw.world, "arms", start_state, 0.02);
+  collision::CollisionChecker cc(tw.world);
+  std::ostringstream out;
+  out << "Candidates of the first run (N_c = 100 draws):";
+  const std::vector<Eigen::VectorXd>* sides[2] = {&sets.start, &sets.goal};
+  const int unreachable[2] = {sets.unreachable_start, sets.unreachable_goal};
+  std::vector<Eigen::VectorXd> valid[2];
+  for (int side = 0; side < 2; ++side) {
+    std::map<std::string, int> pairs;
+    for (const Eigen::VectorXd& q : *sides[side]) {
+      if (gc.IsValid(q)) {
+        valid[side].push_back(q);
+        continue;
+      }
+      Eigen::VectorXd full = start_state;
+      m.model->SetGroupValues(arms, q, full);
+      for (const collision::Contact& c :
+           cc.Contacts(full, *tw.world->AllPairs(), collision::Margin::kPlanning)) {
+        ++pairs[c.body_a + "–" + c.body_b];
+      }
+    }
+    std::vector<std::pair<int, std::string>> top;
+    for (const auto& [k, n] : pairs) top.emplace_back(-n, k);
+    std::sort(top.begin(), top.end());
+    out << (side == 0 ? " start set: " : "; goal set: ") << sides[side]->size() << " reached by IK ("
+        << unreachable[side] << " unreachable), " << valid[side].size() << " valid at the planning margin";
+    if (!top.empty()) {
+      out << " (the others touch: ";
+      for (std::size_t i = 0; i < top.size() && i < 4; ++i)
+        out << (i ? ", " : "") << top[i].second << " ×" << -top[i].first;
+      out << ")";
+    }
+  }
+  out << ". Valid candidates whose projection q' onto B_k and segment q -> q' are collision-free (start / "
+         "goal):";
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    const auto box = m.Box(models[k]);
+    int ok[2] = {0, 0};
+    for (int side = 0; side < 2; ++side) {
+      for (const Eigen::VectorXd& q : valid[side]) {
+        const Eigen::VectorXd p = box->Project(q);
+        if (gc.IsValid(p) && gc.CheckMotion(q, p)) ++ok[side];
+      }
+    }
+    out << (k ? ", " : " ") << models[k] << " " << ok[0] << " / " << ok[1];
+  }
+  out << ".";
+  return out.str();
+}
+
+struct TargetFigures {
+  std::string task;
+  double median_s = kMissing, p90_s = kMissing, success = kMissing, within_1s = kMissing;
+  double median_core_s = kMissing, median_sampling_s = kMissing;
+  int runs = 0;
+};
+
+Experiment Table42Task(Madar& m, const Options& opt, planning::ThreadPool& pool, const std::string& task_name,
+                       TargetFigures* target) {
+  const Clock::time_point t0 = Clock::now();
+  const TaskWorld tw = BuildTaskWorld(m, task_name);
+  const robot::Group& arms = m.model->FindGroup("arms");
+  planning::MotionPlanner planner(tw.world, pool);
+  const auto reference = m.Tree("free_movement");
+  Experiment e;
+  e.name = "table4_2_" + task_name;
+  e.title = "Table 4.2 — " + task_name + " (ZOS-RRTConnect in B_k vs RRTConnect in C)";
+  e.date = UtcNow();
+  e.runs_per_planner = opt.Runs(5, 1);
+  e.time_limit_s = opt.Limit(100.0, 2.0);
+  e.seed = 4200;
+  std::string attached;
+  for (const std::string& a : tw.attached) attached += (attached.empty() ? "" : ", ") + a;
+  e.setup =
+      "Task `" + task_name + "` (" + tw.task.thesis + "), scene `" + tw.task.scene +
+      "` without the task's objects; grasped objects attached to the flanges (" + attached +
+      "), the hands allowed to touch them. Per run: N_c = 100 task draws (start and goal object poses) "
+      "turned "
+      "into arm configurations by closed-form IK (timed as `sampling`), the query procedure keeps n_c = 10, "
+      "10 instances race on the 2-thread pool, the first success wins. Every configuration of a run gets the "
+      "same draws and the same seed; \"no synergies\" is OMPL's RRTConnect in the full 12-D space, its "
+      "queries selected with the task's own B_k. ε = 1 rad, motion resolution 0.02 rad. H and U against the "
+      "Free-movement synergy tree.";
+  e.columns = {Prop::kSamplingTime,    Prop::kQueryTime,     Prop::kSearchTime,    Prop::kValidQueries,
+               Prop::kIterations,      Prop::kTreeNodes,     Prop::kLength,        Prop::kValidMotionRate,
+               Prop::kCollisionChecks, Prop::kFractionInBox, Prop::kHumanLikeness, Prop::kUpstream};
+  e.baseline = 0;
+  const std::vector<TaskConfig> configs = Table42Configs(task_name);
+  const std::string own = task_name == "bottle" ? "assembly" : task_name;
+  const auto own_box = m.Box(own);
+  e.planners.resize(configs.size());
+  for (std::size_t c = 0; c < configs.size(); ++c) {
+    PlannerRecord& p = e.planners[c];
+    const bool none = configs[c].model.empty() || configs[c].model == "-";
+    const auto box = none ? own_box : m.Box(configs[c].model);
+    p.label = configs[c].label + (none ? "" : " (k = " + std::to_string(box->dimension()) + ")");
+    p.name = none ? (configs[c].model.empty() ? "geometric_RRTConnect" : "geometric_RRTConnect_no_box")
+                  : "geometric_ZOS-RRTConnect_" + configs[c].model;
+    p.thesis = configs[c].thesis;
+  }
+  collision::CollisionChecker contact_checker(tw.world);
+  for (int run = 0; run < e.runs_per_planner; ++run) {
+    const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
+    const Clock::time_point ts = Clock::now();
+    const server::TaskSets sets = server::SampleTaskSets(m.model, arms, tw.task, m.home, 100, seed);
+    const double sampling = Since(ts);
+    // The robot's state: home, or (when the grasped objects touch the body at home) the first start
+    // configuration that is free at contact.
+    Eigen::VectorXd start_state = m.home;
+    if (contact_checker.InCollision(start_state, *tw.world->AllPairs(), collision::Margin::kNone)) {
+      for (const Eigen::VectorXd& q : sets.start) {
+        Eigen::VectorXd s = m.home;
+        m.model->SetGroupValues(arms, q, s);
+        if (!contact_checker.InCollision(s, *tw.world->AllPairs(), collision::Margin::kNone)) {
+          start_state = s;
+          break;
+        }
+      }
+    }
+    if (run == 0) {
+      std::vector<std::string> names;
+      for (const TaskConfig& c : configs) {
+        if (!c.model.empty() && c.model != "-") names.push_back(c.model);
+      }
+      e.findings.push_back(CandidateDiagnostics(m, tw, sets, start_state, names));
+    }
+    for (std::size_t c = 0; c < configs.size(); ++c) {
+      PlannerRecord& p = e.planners[c];
+      const bool none = configs[c].model.empty() || configs[c].model == "-";
+      planning::PlanningRequest q;
+      q.group = "arms";
+      q.start_state = start_state;
+      q.start_set = planning::ConfigurationSet::List(sets.start);
+      q.goal = planning::ConfigurationSet::List(sets.goal);
+      q.planner = none ? planning::kRrtConnect : planning::kZosRrtConnect;
+      q.box = configs[c].model == "-" ? nullptr : none ? own_box : m.Box(configs[c].model);
+      q.allowed_time = e.time_limit_s;
+      q.seed = seed;
+      q.params.instances = 10;
+      q.params.query.num_sampled_queries = 100;
+      if (run == 0) p.settings = RequestSettings(q, none ? "none" : configs[c].model);
+      if (sets.start.empty() || sets.goal.empty()) {
+        RunRecord r;
+        r[Prop::kTime] = sampling;
+        r[Prop::kSolved] = 0;
+        r[Prop::kStatus] = static_cast<double>(
+            static_cast<int>(sets.start.empty() ? planning::PlanningStatus::kInvalidStart
+                                                : planning::PlanningStatus::kInvalidGoal));
+        r[Prop::kSamplingTime] = sampling;
+        p.runs.push_back(r);
+        continue;
+      }
+      const planning::PlanningResult res = planner.Plan(q);
+      p.runs.push_back(Record(res, sampling, reference.get()));
+      if (run == 0 && res.status != planning::PlanningStatus::kSolved && p.note.empty()) {
+        p.note = std::string("first run: ") + planning::ToString(res.status) + " — " + res.message;
+      }
+    }
+  }
+  e.total_seconds = Since(t0);
+  // Directions of the thesis: own synergies cut time and collision checks against none.
+  const PlannerRecord* own_rec = nullptr;
+  for (std::size_t c = 0; c < configs.size(); ++c) {
+    if (configs[c].model == own) own_rec = &e.planners[c];
+  }
+  if (own_rec != nullptr) {
+    const Summary t_none = Summarise(e.planners[0], Prop::kTime, false);
+    const Summary t_own = Summarise(*own_rec, Prop::kTime, false);
+    const Summary c_none = Summarise(e.planners[0], Prop::kCollisionChecks, false);
+    const Summary c_own = Summarise(*own_rec, Prop::kCollisionChecks, false);
+    std::ostringstream f;
+    f << "Direction (thesis: own synergies need less time and fewer collision checks than none): median time "
+      << Num3(t_none.median * 1e3) << " ms (none) vs " << Num3(t_own.median * 1e3) << " ms (" << own << ") — "
+      << (t_own.median < t_none.median ? "held" : "NOT held") << "; median collision checks "
+      << Num3(c_none.median) << " vs " << Num3(c_own.median) << " — "
+      << (c_own.median < c_none.median ? "held" : "NOT held") << ".";
+    e.findings.push_back(f.str());
+    if (target != nullptr) {
+      target->task = task_name;
+      target->runs = static_cast<int>(own_rec->runs.size());
+      // Over the solved runs: a run that fails early (no valid query) is no planning time.
+      const Summary solved_t = Summarise(*own_rec, Prop::kTime, true);
+      target->median_s = solved_t.median;
+      target->p90_s = solved_t.p90;
+      target->success = SuccessRate(*own_rec);
+      int fast = 0;
+      for (const RunRecord& r : own_rec->runs)
+        fast += r[Prop::kSolved] > 0.5 && r[Prop::kTime] <= 1.0 ? 1 : 0;
+      target->within_1s = own_rec->runs.empty() ? kMissing : static_cast<double>(fast) / own_rec->runs.size();
+      std::vector<double> core, samp;
+      for (const RunRecord& r : own_rec->runs) {
+        if (!(r[Prop::kSolved] > 0.5)) continue;
+        core.push_back(r[Prop::kTime] - r[Prop::kSamplingTime]);
+        samp.push_back(r[Prop::kSamplingTime]);
+      }
+      if (!core.empty()) {
+        target->median_core_s = Quantile(core, 0.5);
+        target->median_sampling_s = Quantile(samp, 0.5);
+      }
+    }
+  }
+  return e;
+}
+
+// ---- Table 4.5: HD-RRT* on the planar 2-link arm (Fig 4.8) -----------------------------------
+
+Experiment Table45(const Options& opt) {
+  const Clock::time_point t0 = Clock::now();
+  const planning::planar::PlanarArm arm;
+  const auto demos = arm.Demonstrations();
+  planning::PotentialField measure(arm.goal, demos, {},
+                                   std::make_shared<planning::planar::PlanarArmDistances>(arm));
+  const planning::MotionCostWeights w =
+      planning::WeightsFromStraightMotion(measure.MotionCost(arm.start, arm.goal));
+  Experiment e;
+  e.name = "table4_5";
+  e.title = "Table 4.5 — HD-RRT* on the planar 2-link arm with three demonstrations (Fig 4.8)";
+  e.date = UtcNow();
+  e.runs_per_planner = opt.Runs(5, 1);
+  e.time_limit_s = opt.AnytimeLimit(10.0, 1.0);
+  e.seed = 500;
+  e.setup =
+      "The planar arm of tests/planning/planar_arm.h (links 1.0 m and 0.8 m, three discs, start (0, 0), goal "
+      "(1.4, 0), three demonstrations round the obstacle band; our geometry, the thesis gives none). One "
+      "planner instance per run, anytime to the time limit, ε = 0.3 rad. Cost: Eq 4.9 with weights from the "
+      "straight start-goal motion (which costs 3), measured by the same field for both planners.";
+  e.columns = {Prop::kFirstSolutionTime, Prop::kLength,     Prop::kCost,           Prop::kUnitCost,
+               Prop::kDemoDistance,      Prop::kIterations, Prop::kValidMotionRate};
+  e.baseline = 1;
+  e.planners.resize(2);
+  e.planners[0].name = "geometric_HD-RRTstar";
+  e.planners[0].label = "HD-RRT*";
+  e.planners[0].thesis = {{Prop::kSolved, 1.0},
+                          {Prop::kFirstSolutionTime, 0.26},
+                          {Prop::kLength, 10.825},
+                          {Prop::kCost, 1.195},
+                          {Prop::kUnitCost, 0.111}};
+  e.planners[0].note =
+      "the thesis's costs (1.1-1.2) use a normalisation it does not state; compare ours to the "
+      "straight motion's 3 (docs/planning.md)";
+  e.planners[1].name = "geometric_RRTstar";
+  e.planners[1].label = "RRT* (path length)";
+  for (int p = 0; p < 2; ++p) {
+    const bool hd = p == 0;
+    e.planners[static_cast<std::size_t>(p)].settings = {
+        {"range", "0.3"}, {"objective", hd ? "HD motion cost (Eq 4.9)" : "path length"}};
+    for (int run = 0; run < e.runs_per_planner; ++run) {
+      const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
+      auto si = planning::planar::MakeSpaceInformation(arm);
+      planning::SeedSamplers(*si->getStateSpace(), seed);
+      si->setup();
+      auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+      planning::RealVectorValuesMap map(2);
+      ob::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
+      map.FromGroupValues(arm.start, start.get());
+      map.FromGroupValues(arm.goal, goal.get());
+      pdef->setStartAndGoalStates(start, goal);
+      ob::PlannerPtr planner;
+      if (hd) {
+        auto field = std::make_shared<planning::PotentialField>(
+            arm.goal, demos, planning::PotentialFieldParams{},
+            std::make_shared<planning::planar::PlanarArmDistances>(arm));
+        pdef->setOptimizationObjective(std::make_shared<planning::HdMotionCostObjective>(si, map, field));
+        auto h = std::make_shared<planning::HdRrtStar>(si);
+        h->setRange(0.3);
+        h->setSeed(static_cast<unsigned int>(seed));
+        planner = h;
+      } else {
+        pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+        auto r = std::make_shared<og::RRTstar>(si);
+        r->setRange(0.3);
+        planner = r;
+      }
+      const Clock::time_point ts = Clock::now();
+      double first = -1.0;
+      pdef->setIntermediateSolutionCallback(
+          [&](const ob::Planner*, const std::vector<const ob::State*>&, ob::Cost) {
+            if (first < 0) first = Since(ts);
+          });
+      planner->setProblemDefinition(pdef);
+      planner->setup();
+      planning::CancellationToken token;
+      token.SetTimeout(e.time_limit_s);
+      std::int64_t evaluations = 0;
+      const ob::PlannerStatus status = planner->solve(planning::TerminationCondition(token, 0, &evaluations));
+      RunRecord r;
+      r[Prop::kTime] = Since(ts);
+      const bool solved = status == ob::PlannerStatus::EXACT_SOLUTION;
+      r[Prop::kSolved] = solved ? 1 : 0;
+      r[Prop::kStatus] = static_cast<double>(
+          static_cast<int>(solved ? planning::PlanningStatus::kSolved : planning::PlanningStatus::kTimeout));
+      const auto& mv = *si->getMotionValidator();
+      const double checked = static_cast<double>(mv.getValidMotionCount() + mv.getInvalidMotionCount());
+      if (checked > 0) r[Prop::kValidMotionRate] = mv.getValidMotionCount() / checked;
+      r[Prop::kIterations] =
+          hd ? static_cast<double>(static_cast<planning::HdRrtStar&>(*planner).iterations())
+             : static_cast<double>(std::max<std::int64_t>(0, evaluations - 1));
+      if (solved) {
+        std::vector<Eigen::VectorXd> path;
+        for (const ob::State* s : static_cast<og::PathGeometric&>(*pdef->getSolutionPath()).getStates()) {
+          const double* x = s->as<ob::RealVectorStateSpace::StateType>()->values;
+          path.push_back(Eigen::Vector2d(x[0], x[1]));
+        }
+        r[Prop::kFirstSolutionTime] = first;
+        r[Prop::kLength] = JointMotion(path);
+        r[Prop::kCost] = planning::WeightedCost(measure.PathCost(path), w);
+        r[Prop::kUnitCost] = r[Prop::kLength] > 0 ? r[Prop::kCost] / r[Prop::kLength] : kMissing;
+        r[Prop::kDemoDistance] = planning::MeanDistanceToDemonstrations(path, demos);
+      }
+      e.planners[static_cast<std::size_t>(p)].runs.push_back(r);
+    }
+  }
+  const Summary d_hd = Summarise(e.planners[0], Prop::kDemoDistance, true);
+  const Summary d_star = Summarise(e.planners[1], Prop::kDemoDistance, true);
+  e.findings.push_back(
+      "Direction (thesis: HD-RRT* follows the demonstrations): mean distance to the demonstrations " +
+      Num3(d_hd.mean) + " rad (HD-RRT*) vs " + Num3(d_star.mean) + " rad (RRT*) — " +
+      (d_hd.mean < d_star.mean ? "held" : "NOT held") + ".");
+  e.total_seconds = Since(t0);
+  return e;
+}
+
+// ---- Tables 4.6 and 4.7: HD-RRT* on MADAR's arms in C and in B_k, with H ----------------------
+
+Experiment Table46(Madar& m, const Options& opt, planning::ThreadPool& pool) {
+  const Clock::time_point t0 = Clock::now();
+  const robot::Group& arms = m.model->FindGroup("arms");
+  (void)arms;
+  // As the hd bench: a k = 2 box of samples around the line home -> ready, three demonstrations
+  // bowing off it along d1.
+  std::mt19937_64 drng(42);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  Eigen::VectorXd d1(12), d2(12);
+  for (int i = 0; i < 12; ++i) {
+    d1[i] = normal(drng);
+    d2[i] = normal(drng);
+  }
+  d1.normalize();
+  d2 -= d2.dot(d1) * d1;
+  d2.normalize();
+  Eigen::MatrixXd samples(400, 12);
+  for (int s = 0; s < 400; ++s) {
+    const double t = uniform(drng);
+    Eigen::VectorXd q =
+        m.home_arms + t * (m.ready_arms - m.home_arms) + 0.5 * normal(drng) * d1 + 0.3 * normal(drng) * d2;
+    for (int i = 0; i < 12; ++i) q[i] += 0.01 * normal(drng);
+    samples.row(s) = q.transpose();
+  }
+  const auto box = std::make_shared<synergy::SynergyBox>(
+      synergy::ComputeBasis(samples,
+                            std::vector<synergy::CoordinateKind>(12, synergy::CoordinateKind::kAngular)),
+      synergy::SynergyBoxParams{});
+  std::vector<std::vector<Eigen::VectorXd>> demos;
+  for (double a : {0.3, 0.45, 0.6}) {
+    std::vector<Eigen::VectorXd> p;
+    for (int k = 0; k <= 10; ++k) {
+      const double t = k / 10.0;
+      p.push_back(m.home_arms + t * (m.ready_arms - m.home_arms) + a * std::sin(M_PI * t) * d1);
+    }
+    demos.push_back(p);
+  }
+  const auto world = collision::CollisionWorld::Build(m.model, scene::Scene::Empty());
+  planning::PotentialField measure(m.ready_arms, demos, {},
+                                   std::make_shared<planning::CollisionArmDistances>(world, "arms", m.home));
+  const planning::MotionCostWeights w =
+      planning::WeightsFromStraightMotion(measure.MotionCost(m.home_arms, m.ready_arms));
+  planning::MotionPlanner planner(world, pool);
+  const auto reference = m.Tree("free_movement");
+  Experiment e;
+  e.name = "table4_6";
+  e.title = "Tables 4.6 and 4.7 — HD-RRT* on MADAR's arms in C and in B_k, with H";
+  e.date = UtcNow();
+  e.runs_per_planner = opt.Runs(3, 1);
+  const double c_limit = opt.AnytimeLimit(100.0, 3.0), bk_limit = opt.AnytimeLimit(10.0, 1.0);
+  e.time_limit_s = c_limit;
+  e.seed = 900;
+  e.setup =
+      "MADAR's arms home -> ready in the empty scene. The thesis plans the Assembly task with five recorded "
+      "demonstrations; no demonstration paths in C are stored with our models, so this runs the synthetic "
+      "problem of the hd bench: a k = 2 B_k of samples around the straight line and three demonstrations "
+      "bowing off it. Two instances race (anytime: the lowest cost at the time limit wins); ε = 0.5 rad. "
+      "Cases (c), (d) of Table 4.7 — the standard planner in C and B_k — are RRTConnect and ZOS-RRTConnect "
+      "(first solution). Costs measured by one field over the whole path; H against the Free-movement tree.";
+  e.columns = {Prop::kFirstSolutionTime, Prop::kLength,          Prop::kCost,
+               Prop::kUnitCost,          Prop::kValidMotionRate, Prop::kHumanLikeness,
+               Prop::kDemoDistance,      Prop::kIterations,      Prop::kTreeNodes};
+  e.baseline = 2;
+  struct Case {
+    const char* name;
+    const char* label;
+    const char* id;
+    bool in_box;
+    double limit;
+    ThesisFigures thesis;
+  };
+  const std::vector<Case> cases = {
+      {"geometric_HD-RRTstar_C",
+       "(a) HD-RRT* in C (12-D)",
+       planning::kHdRrtStar,
+       false,
+       c_limit,
+       {{Prop::kSolved, 1.0},
+        {Prop::kTime, 100.0},
+        {Prop::kFirstSolutionTime, 1.35},
+        {Prop::kLength, 5.513},
+        {Prop::kCost, 1.095},
+        {Prop::kUnitCost, 0.199},
+        {Prop::kValidMotionRate, 0.7349},
+        {Prop::kHumanLikeness, 0.594}}},
+      {"geometric_HD-RRTstar_Bk",
+       "(b) HD-RRT* in B_k (k = 2)",
+       planning::kHdRrtStar,
+       true,
+       bk_limit,
+       {{Prop::kSolved, 1.0},
+        {Prop::kTime, 10.0},
+        {Prop::kFirstSolutionTime, 0.33},
+        {Prop::kLength, 5.141},
+        {Prop::kCost, 1.186},
+        {Prop::kUnitCost, 0.231},
+        {Prop::kValidMotionRate, 0.9456},
+        {Prop::kHumanLikeness, 0.573}}},
+      {"geometric_RRTstar_C", "RRT* (path length) in C", planning::kRrtStar, false, c_limit, {}},
+      {"geometric_RRTConnect_C",
+       "(c) RRTConnect in C",
+       planning::kRrtConnect,
+       false,
+       c_limit,
+       {{Prop::kSolved, 1.0}, {Prop::kTime, 32.39}, {Prop::kLength, 6.647}, {Prop::kHumanLikeness, 0.433}}},
+      {"geometric_ZOS-RRTConnect_Bk",
+       "(d) ZOS-RRTConnect in B_k",
+       planning::kZosRrtConnect,
+       false,
+       bk_limit,
+       {{Prop::kSolved, 1.0}, {Prop::kTime, 8.38}, {Prop::kLength, 5.965}, {Prop::kHumanLikeness, 0.428}}},
+  };
+  for (const Case& c : cases) {
+    PlannerRecord p;
+    p.name = c.name;
+    p.label = c.label;
+    p.thesis = c.thesis;
+    for (int run = 0; run < e.runs_per_planner; ++run) {
+      planning::PlanningRequest q;
+      q.group = "arms";
+      q.start_state = m.home;
+      q.goal = planning::ConfigurationSet::Single(m.ready_arms);
+      q.planner = c.id;
+      q.box = box;
+      q.allowed_time = c.limit;
+      q.seed = e.seed + static_cast<std::uint64_t>(run);
+      q.params.instances = 2;
+      q.params.range = 0.5;
+      q.hd.demonstrations = demos;
+      q.hd.in_box = c.in_box;
+      if (run == 0) p.settings = RequestSettings(q, "synthetic line box");
+      const planning::PlanningResult res = planner.Plan(q);
+      RunRecord r = Record(res, 0.0, reference.get());
+      r[Prop::kSamplingTime] = kMissing;
+      if (res.status == planning::PlanningStatus::kSolved) {
+        r[Prop::kCost] = planning::WeightedCost(measure.PathCost(res.path), w);
+        r[Prop::kUnitCost] = r[Prop::kLength] > 0 ? r[Prop::kCost] / r[Prop::kLength] : kMissing;
+        r[Prop::kDemoDistance] = planning::MeanDistanceToDemonstrations(res.path, demos);
+      }
+      p.runs.push_back(r);
+    }
+    e.planners.push_back(std::move(p));
+  }
+  const Summary h_c = Summarise(e.planners[0], Prop::kHumanLikeness, true);
+  const Summary h_rrt = Summarise(e.planners[3], Prop::kHumanLikeness, true);
+  const Summary f_c = Summarise(e.planners[0], Prop::kFirstSolutionTime, true);
+  const Summary f_b = Summarise(e.planners[1], Prop::kFirstSolutionTime, true);
+  e.findings.push_back(
+      "Direction (thesis Table 4.6: B_k finds the first solution sooner): " + Num3(f_c.mean) + " s (C) vs " +
+      Num3(f_b.mean) + " s (B_k) — " + (f_b.mean < f_c.mean ? "held" : "NOT held") + ".");
+  e.findings.push_back("Direction (thesis Table 4.7: HD-RRT* paths have a higher H than RRTConnect's): H " +
+                       Num3(h_c.mean) + " vs " + Num3(h_rrt.mean) + " — " +
+                       (h_c.mean > h_rrt.mean ? "held" : "NOT held") +
+                       ". The synthetic demonstrations are not human motions, so H measures little here.");
+  e.total_seconds = Since(t0);
+  return e;
+}
+
+// ---- Tables 4.8 and 4.9: the first-order planners on the unit square --------------------------
+
+// Solves `pdef` until exact or `cap` s (anytime planners: to the cap); U against `field`.
+RunRecord SolveDirect(const ob::SpaceInformationPtr& si, const ob::ProblemDefinitionPtr& pdef,
+                      const ob::PlannerPtr& planner, double cap, const synergy::VectorField& field,
+                      bool joint_length) {
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  planning::CancellationToken token;
+  token.SetTimeout(cap);
+  const Clock::time_point t = Clock::now();
+  std::int64_t evaluations = 0;
+  const ob::PlannerStatus status = planner->solve(planning::TerminationCondition(token, 0, &evaluations));
+  RunRecord r;
+  r[Prop::kTime] = Since(t);
+  const bool solved = status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
+  r[Prop::kSolved] = solved ? 1 : 0;
+  r[Prop::kStatus] = static_cast<double>(
+      static_cast<int>(solved ? planning::PlanningStatus::kSolved : planning::PlanningStatus::kTimeout));
+  if (auto* vf = dynamic_cast<planning::VfRrt*>(planner.get())) {
+    r[Prop::kIterations] = static_cast<double>(vf->iterations());
+  } else if (auto* fos = dynamic_cast<planning::FosKpiece*>(planner.get())) {
+    r[Prop::kIterations] = static_cast<double>(fos->iterations());
+  } else if (auto* star = dynamic_cast<og::RRTstar*>(planner.get())) {
+    r[Prop::kIterations] = star->numIterations();
+  } else {
+    r[Prop::kIterations] = static_cast<double>(std::max<std::int64_t>(0, evaluations - 1));
+  }
+  const auto& mv = *si->getMotionValidator();
+  const double checked = static_cast<double>(mv.getValidMotionCount() + mv.getInvalidMotionCount());
+  if (checked > 0) r[Prop::kValidMotionRate] = mv.getValidMotionCount() / checked;
+  if (!solved) return r;
+  const planning::StateValues values(si->getStateSpace().get());
+  std::vector<Eigen::VectorXd> path;
+  for (const ob::State* s : static_cast<og::PathGeometric&>(*pdef->getSolutionPath()).getStates()) {
+    Eigen::VectorXd q(values.size());
+    values.Get(s, q);
+    path.push_back(q);
+  }
+  r[Prop::kUpstream] = synergy::UpstreamCriterion(field, path);
+  double length = 0.0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    length += joint_length ? (path[i + 1] - path[i]).lpNorm<1>() : (path[i + 1] - path[i]).norm();
+  }
+  r[Prop::kLength] = length;
+  return r;
+}
+
+ob::PlannerPtr UpstreamRrtStar(const ob::SpaceInformationPtr& si, const ob::ProblemDefinitionPtr& pdef,
+                               std::shared_ptr<const synergy::VectorField> field, double range) {
+  pdef->setOptimizationObjective(std::make_shared<ob::VFUpstreamCriterionOptimizationObjective>(
+      si, planning::StateField(std::move(field), si->getStateSpace().get())));
+  auto p = std::make_shared<og::RRTstar>(si);
+  p->setRange(range);
+  return p;
+}
+
+constexpr double kSquareStep = 0.05;
+
+ThesisFigures T48(double success, double time, double iterations, double upstream, double length) {
+  return {{Prop::kSolved, success},
+          {Prop::kTime, time},
+          {Prop::kIterations, iterations},
+          {Prop::kUpstream, upstream},
+          {Prop::kLength, length}};
+}
+
+std::vector<Experiment> Table48(const Options& opt) {
+  // Thesis Table 4.8 (fields a-d; its fields are drawn only as stream plots, ours are
+  // tests/planning/fos_examples.h's: vortex, two jets, shear, gyre).
+  const ThesisFigures modified[4] = {T48(1.0, 0.2665, 1266, 0.421, 1.753),
+                                     T48(1.0, 0.1863, 672, 0.146, 1.870), T48(1.0, 0.1641, 541, 0.675, 1.495),
+                                     T48(1.0, 0.2169, 894, 1.053, 1.556)};
+  const ThesisFigures original[4] = {
+      T48(0.901, 0.6222, 3135, 0.529, 1.679), T48(0.965, 0.4629, 2540, 0.469, 1.614),
+      T48(0.931, 0.4000, 1956, 1.140, 1.403), T48(0.920, 0.5363, 2764, 1.087, 1.566)};
+  std::vector<Experiment> out;
+  std::mt19937_64 param_rng(2024);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int which = 0; which < fx::kNumFields; ++which) {
+    const Clock::time_point t0 = Clock::now();
+    const auto field = std::make_shared<fx::UnitSquareField>(which);
+    Experiment e;
+    e.name = std::string("table4_8_") + static_cast<char>('a' + which);
+    e.title = std::string("Table 4.8 ") + static_cast<char>('a' + which) +
+              ") — modified vs original VF-RRT, field '" + fx::FieldName(which) + "'";
+    e.date = UtcNow();
+    e.runs_per_planner = opt.Runs(10, 2);
+    e.time_limit_s = opt.Limit(5.0, 0.5);
+    e.seed = 1000;
+    e.setup =
+        "A point robot in the obstacle-free unit square, start (0.05, 0.05), goal (0.95, 0.95), ε = 0.05 m. "
+        "Modified VF-RRT (adaptive λ, Eq 4.12) against OMPL's VFRRT, once with its parameters drawn at "
+        "random "
+        "per run as the thesis did (E*_ineff in [0, 1], λ_init log-uniform in [1e-3, 1e3], N in [1, 1000]) "
+        "and "
+        "once with OMPL's demo values (0.7, 1, 100). One instance per run.";
+    e.columns = {Prop::kIterations, Prop::kUpstream, Prop::kLength, Prop::kValidMotionRate};
+    e.baseline = 1;
+    e.planners.resize(3);
+    e.planners[0] = {
+        "geometric_VF-RRT_modified", "modified VF-RRT", {{"range", "0.05"}}, {}, modified[which], ""};
+    e.planners[1] = {"geometric_VFRRT_random_params",
+                     "original VF-RRT (random parameters)",
+                     {{"range", "0.05"}},
+                     {},
+                     original[which],
+                     ""};
+    e.planners[2] = {
+        "geometric_VFRRT_demo_params",
+        "original VF-RRT (OMPL demo parameters)",
+        {{"range", "0.05"}, {"exploration", "0.7"}, {"initial_lambda", "1"}, {"update_period", "100"}},
+        {},
+        {},
+        ""};
+    for (int run = 0; run < e.runs_per_planner; ++run) {
+      const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
+      {
+        const auto u = fx::MakeUnitSquare(fx::FieldStart(), fx::FieldGoal(), seed);
+        auto p = std::make_shared<planning::VfRrt>(u.si, field);
+        p->setRange(kSquareStep);
+        e.planners[0].runs.push_back(SolveDirect(u.si, u.pdef, p, e.time_limit_s, *field, false));
+      }
+      {
+        const double exploration = unit(param_rng);
+        const double lambda = std::pow(10.0, -3.0 + 6.0 * unit(param_rng));
+        const auto period = static_cast<unsigned int>(1 + std::floor(999.0 * unit(param_rng)));
+        const auto u = fx::MakeUnitSquare(fx::FieldStart(), fx::FieldGoal(), seed);
+        auto p = std::make_shared<planning::VfRrtOriginal>(u.si, field, exploration, lambda, period);
+        p->setRange(kSquareStep);
+        e.planners[1].runs.push_back(SolveDirect(u.si, u.pdef, p, e.time_limit_s, *field, false));
+      }
+      {
+        const auto u = fx::MakeUnitSquare(fx::FieldStart(), fx::FieldGoal(), seed);
+        auto p = std::make_shared<planning::VfRrtOriginal>(u.si, field);
+        p->setRange(kSquareStep);
+        e.planners[2].runs.push_back(SolveDirect(u.si, u.pdef, p, e.time_limit_s, *field, false));
+      }
+    }
+    const double sm = SuccessRate(e.planners[0]), so = SuccessRate(e.planners[1]);
+    const Summary tm = Summarise(e.planners[0], Prop::kTime, false),
+                  to = Summarise(e.planners[1], Prop::kTime, false);
+    const Summary um = Summarise(e.planners[0], Prop::kUpstream, true),
+                  uo = Summarise(e.planners[1], Prop::kUpstream, true);
+    e.findings.push_back(
+        "Direction (thesis: the modified VF-RRT beats the original in success, time and U): success " +
+        Num3(sm) + " vs " + Num3(so) + ", mean time " + Num3(tm.mean * 1e3) + " vs " + Num3(to.mean * 1e3) +
+        " ms, U " + Num3(um.mean) + " vs " + Num3(uo.mean) + " — " +
+        (sm >= so && tm.mean < to.mean && um.mean < uo.mean ? "held" : "NOT held") + ".");
+    e.total_seconds = Since(t0);
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+const char* const kFosIds[] = {"fos_bkpiece", "fos_kpiece", "vf_rrt", "rrtstar_upstream"};
+const char* const kFosLabels[] = {"(a) FOS-BKPIECE", "(b) FOS-KPIECE", "(c) VF-RRT (modified)",
+                                  "(d) RRT* minimising U"};
+const char* const kFosNames[] = {"geometric_FOS-BKPIECE", "geometric_FOS-KPIECE", "geometric_VF-RRT_modified",
+                                 "geometric_RRTstar_upstream"};
+
+void FosFindings(Experiment& e) {
+  const Summary bk = Summarise(e.planners[0], Prop::kTime, false);
+  bool fastest = true;
+  for (std::size_t i = 1; i < e.planners.size(); ++i) {
+    if (Summarise(e.planners[i], Prop::kTime, false).mean <= bk.mean) fastest = false;
+  }
+  std::string times;
+  for (const PlannerRecord& p : e.planners) {
+    times += (times.empty() ? "" : ", ") + p.label + " " + Num3(Summarise(p, Prop::kTime, false).mean * 1e3) +
+             " ms";
+  }
+  e.findings.push_back(std::string("Direction (thesis: FOS-BKPIECE is the fastest): mean times ") + times +
+                       " — " + (fastest ? "held" : "NOT held") + ".");
+}
+
+Experiment Table49(const Options& opt) {
+  const Clock::time_point t0 = Clock::now();
+  const auto tree = fx::FourRegionTree();
+  Experiment e;
+  e.name = "table4_9";
+  e.title = "Table 4.9 — the four-region example (Fig 4.15)";
+  e.date = UtcNow();
+  e.runs_per_planner = opt.Runs(10, 2);
+  e.time_limit_s = opt.Limit(5.0, 0.5);
+  const double anytime = opt.AnytimeLimit(5.0, 1.0);
+  e.seed = 2000;
+  e.setup =
+      "A point robot in the unit square from (0.05, 0.95) to (0.95, 0.95); a synergy tree of 4000 synthetic "
+      "samples whose velocities point down / right / up / nowhere in four regions. ε = 0.05 m. One instance "
+      "per run; RRT* minimises U (OMPL's VFUpstreamCriterionOptimizationObjective) and runs to its limit (" +
+      Num3(anytime) + " s here).";
+  e.columns = {Prop::kIterations, Prop::kUpstream, Prop::kLength, Prop::kValidMotionRate};
+  e.baseline = 0;
+  const ThesisFigures thesis[4] = {T48(1.0, 0.125, 452, 0.513, 3.831), T48(1.0, 0.298, 775, 0.494, 3.880),
+                                   T48(1.0, 0.406, 812, 0.491, 3.914), T48(1.0, 5.0, 992, 0.505, 3.517)};
+  for (int i = 0; i < 4; ++i) {
+    e.planners.push_back({kFosNames[i], kFosLabels[i], {{"range", "0.05"}}, {}, thesis[i], ""});
+  }
+  e.planners[2].label = "(c) VF-RRT (modified; the thesis: original, tuned)";
+  for (int run = 0; run < e.runs_per_planner; ++run) {
+    const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
+    for (int i = 0; i < 4; ++i) {
+      const auto u = fx::MakeUnitSquare(fx::RegionStart(), fx::RegionGoal(), seed);
+      const bool star = i == 3;
+      const ob::PlannerPtr p = star ? UpstreamRrtStar(u.si, u.pdef, tree, kSquareStep)
+                                    : planning::MakeFirstOrderPlanner(kFosIds[i], u.si, tree, kSquareStep, 0);
+      e.planners[static_cast<std::size_t>(i)].runs.push_back(
+          SolveDirect(u.si, u.pdef, p, star ? anytime : e.time_limit_s, *tree, false));
+    }
+  }
+  FosFindings(e);
+  e.total_seconds = Since(t0);
+  return e;
+}
+
+// ---- Table 4.10: the first-order planners on MADAR's arms, thesis tasks ------------------------
+
+Experiment Table410Case(Madar& m, const Options& opt, planning::ThreadPool& pool, int which) {
+  const Clock::time_point t0 = Clock::now();
+  const std::string task_name = which == 3 ? "bottle" : "assembly";
+  const std::string field_name = which == 1 ? "assembly" : "free_movement";
+  const TaskWorld tw = BuildTaskWorld(m, task_name);
+  const robot::Group& arms = m.model->FindGroup("arms");
+  const auto tree = m.Tree(field_name);
+  const auto h_reference = m.Tree("free_movement");
+  planning::MotionPlanner planner(tw.world, pool);
+  Experiment e;
+  e.name = "table4_10_" + std::to_string(which);
+  e.title = "Table 4.10 " + std::to_string(which) + ") — " + task_name + " following f_" +
+            (which == 1 ? std::string("A") : std::string("F")) + " (the " + field_name + " synergy tree)";
+  e.date = UtcNow();
+  e.runs_per_planner = opt.Runs(3, 1);
+  e.time_limit_s = opt.Limit(100.0, 2.0);
+  const double anytime = opt.AnytimeLimit(100.0, 3.0);
+  e.seed = 3000;
+  e.setup =
+      "Task `" + task_name +
+      "` in its world (as Table 4.2: task objects removed, grasped ones attached), arms "
+      "(12-D), planning in C following the vector field of the " +
+      field_name + " synergy tree (" + std::to_string(tree->num_leaves()) +
+      " cells, B_k of k = " + std::to_string(tree->box_dimension()) +
+      "). FOS-BKPIECE, FOS-KPIECE and VF-RRT go through the planning job as Table 4.2 (N_c = 100 task draws, "
+      "the first n_c = 10 valid queries (no box: with one, condition (b) rejects every query, see Table "
+      "4.2), 10 racing instances, first success wins), ε = 0.3 rad. "
+      "RRT* minimising U (VFUpstreamCriterionOptimizationObjective) is one OMPL instance on FOS-BKPIECE's "
+      "winning query with the same checker, run to its limit (" +
+      Num3(anytime) +
+      " s here). U against the "
+      "followed field; H against the Free-movement tree.";
+  e.columns = {Prop::kIterations,      Prop::kUpstream,        Prop::kLength,
+               Prop::kValidMotionRate, Prop::kCollisionChecks, Prop::kHumanLikeness};
+  e.baseline = 0;
+  // Thesis Table 4.10 (time in s; its solution length is labelled m but measured as joint motion).
+  const double t410[3][4][6] = {{{0.489, 154, 3.234, 3.862, 0.9169},
+                                 {0.665, 115, 3.197, 4.135, 0.9325},
+                                 {3.688, 290, 3.174, 4.090, 0.7209},
+                                 {100, 14036, 3.042, 3.818, 0.5529}},
+                                {{0.367, 88, 5.047, 4.279, 0.9064},
+                                 {0.886, 216, 4.954, 4.404, 0.9230},
+                                 {2.970, 232, 4.746, 4.368, 0.7445},
+                                 {100, 14423, 4.462, 4.509, 0.5477}},
+                                {{0.406, 94, 4.912, 4.244, 0.8560},
+                                 {0.829, 224, 4.735, 4.378, 0.9433},
+                                 {2.158, 206, 4.707, 4.105, 0.7971},
+                                 {100, 13737, 4.690, 4.795, 0.5455}}};
+  for (int i = 0; i < 4; ++i) {
+    const double* t = t410[which - 1][i];
+    e.planners.push_back({kFosNames[i],
+                          kFosLabels[i],
+                          {},
+                          {},
+                          {{Prop::kSolved, 1.0},
+                           {Prop::kTime, t[0]},
+                           {Prop::kIterations, t[1]},
+                           {Prop::kUpstream, t[2]},
+                           {Prop::kLength, t[3]},
+                           {Prop::kValidMotionRate, t[4]}},
+                          ""});
+  }
+  e.planners[2].note =
+      "ours is the modified VF-RRT (adaptive λ); the thesis's (c) is the original VF-RRT, tuned";
+  collision::CollisionChecker contact_checker(tw.world);
+  for (int run = 0; run < e.runs_per_planner; ++run) {
+    const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
+    const Clock::time_point ts = Clock::now();
+    const server::TaskSets sets = server::SampleTaskSets(m.model, arms, tw.task, m.home, 100, seed);
+    const double sampling = Since(ts);
+    Eigen::VectorXd start_state = m.home;
+    if (contact_checker.InCollision(start_state, *tw.world->AllPairs(), collision::Margin::kNone)) {
+      for (const Eigen::VectorXd& q : sets.start) {
+        Eigen::VectorXd s = m.home;
+        m.model->SetGroupValues(arms, q, s);
+        if (!contact_checker.InCollision(s, *tw.world->AllPairs(), collision::Margin::kNone)) {
+          start_state = s;
+          break;
+        }
+      }
+    }
+    // The thesis starts from the task's start set; where none of its configurations is valid (the
+    // palms in the table, docs/experiments.md) the robot starts at home.
+    planning::GroupChecker start_check(tw.world, "arms", start_state, 0.02);
+    bool home_start = true;
+    for (const Eigen::VectorXd& q : sets.start) {
+      if (start_check.IsValid(q)) {
+        home_start = false;
+        break;
+      }
+    }
+    if (home_start) start_state = m.home;
+    if (run == 0 && home_start) {
+      e.findings.push_back(
+          "No configuration of the task's start set is valid at the planning margin: the plans "
+          "start at home.");
+    }
+    std::vector<Eigen::VectorXd> winner_path;
+    for (int i = 0; i < 4; ++i) {
+      PlannerRecord& p = e.planners[static_cast<std::size_t>(i)];
+      if (i < 3) {
+        planning::PlanningRequest q;
+        q.group = "arms";
+        q.start_state = start_state;
+        if (!home_start) q.start_set = planning::ConfigurationSet::List(sets.start);
+        q.goal = planning::ConfigurationSet::List(sets.goal);
+        q.planner = kFosIds[i];
+        q.synergy_tree = tree;
+        q.allowed_time = e.time_limit_s;
+        q.seed = seed;
+        q.params.instances = 10;
+        q.params.range = 0.3;
+        if (run == 0) p.settings = RequestSettings(q, field_name);
+        if (sets.goal.empty()) {
+          RunRecord r;
+          r[Prop::kTime] = sampling;
+          r[Prop::kSolved] = 0;
+          r[Prop::kStatus] = static_cast<double>(static_cast<int>(planning::PlanningStatus::kInvalidGoal));
+          p.runs.push_back(r);
+          continue;
+        }
+        const planning::PlanningResult res = planner.Plan(q);
+        RunRecord r = Record(res, sampling, tree.get());
+        if (res.status == planning::PlanningStatus::kSolved && res.path.size() >= 2) {
+          r[Prop::kHumanLikeness] = synergy::HumanLikeness(*h_reference, res.path);
+          if (i == 0) winner_path = res.path;
+        } else if (run == 0 && p.note.empty()) {
+          p.note = std::string("first run: ") + planning::ToString(res.status) + " — " + res.message;
+        }
+        p.runs.push_back(r);
+        continue;
+      }
+      // RRT* minimising U on FOS-BKPIECE's query.
+      if (run == 0) p.settings = {{"range", "0.3"}, {"objective", "VFUpstreamCriterion"}, {"instances", "1"}};
+      if (winner_path.size() < 2) {
+        RunRecord r;
+        r[Prop::kSolved] = 0;
+        r[Prop::kStatus] = static_cast<double>(static_cast<int>(planning::PlanningStatus::kNoValidQuery));
+        r[Prop::kTime] = 0;
+        p.runs.push_back(r);
+        if (p.note.empty()) p.note = "runs where FOS-BKPIECE found no query are counted as failures";
+        continue;
+      }
+      planning::GroupChecker checker(tw.world, "arms", start_state, 0.02);
+      auto space = std::make_shared<planning::GroupStateSpace>(*m.model, arms);
+      planning::SeedSamplers(*space, seed);
+      auto si = std::make_shared<ob::SpaceInformation>(space);
+      si->setStateValidityChecker(std::make_shared<planning::GroupValidityChecker>(si, *space, checker));
+      si->setMotionValidator(std::make_shared<planning::GroupMotionValidator>(si, *space, checker, nullptr));
+      si->setup();
+      ob::ScopedState<> start(space), goal(space);
+      space->FromGroupValues(winner_path.front(), start.get());
+      space->FromGroupValues(winner_path.back(), goal.get());
+      auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+      pdef->setStartAndGoalStates(start, goal);
+      const ob::PlannerPtr star = UpstreamRrtStar(si, pdef, tree, 0.3);
+      RunRecord r = SolveDirect(si, pdef, star, anytime, *tree, true);
+      r[Prop::kCollisionChecks] = static_cast<double>(checker.collision_checks());
+      if (r[Prop::kSolved] > 0.5) {
+        std::vector<Eigen::VectorXd> path;
+        for (const ob::State* s : static_cast<og::PathGeometric&>(*pdef->getSolutionPath()).getStates()) {
+          Eigen::VectorXd v(12);
+          space->ToGroupValues(s, v);
+          path.push_back(v);
+        }
+        if (path.size() >= 2 && JointMotion(path) > 0)
+          r[Prop::kHumanLikeness] = synergy::HumanLikeness(*h_reference, path);
+      }
+      p.runs.push_back(r);
+    }
+  }
+  FosFindings(e);
+  e.total_seconds = Since(t0);
+  return e;
+}
+
+// ---- Table 5.1: the approach planner against RRT-Connect ---------------------------------------
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw NotFound(path + ": cannot be read");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+constexpr const char* kMobileGroup = "mobile_upper_body";
+
+Experiment Table51(const Options& opt, planning::ThreadPool& pool) {
+  const Clock::time_point t0 = Clock::now();
+  // The approach planner plans base x, y and the upper body in one group. MADAR's groups file has
+  // none (whole_body adds the hands); the description is pinned by the models' hash, so the group
+  // (base + arms) is added to the groups text in memory only, as the chapter 5 tests do.
+  const std::string dir = opt.robots + "/madar";
+  std::string groups = ReadText(dir + "/madar.groups.xml");
+  const std::string anchor = "<group name=\"whole_body\">";
+  const std::size_t at = groups.find(anchor);
+  if (at == std::string::npos)
+    throw FailedPrecondition("madar.groups.xml: no whole_body group to insert before");
+  groups.insert(at, std::string("<group name=\"") + kMobileGroup +
+                        "\"><group name=\"base\"/><group name=\"arms\"/></group>\n  ");
+  const robot::RobotModelPtr model =
+      robot::RobotModel::FromStrings(ReadText(dir + "/madar.urdf"), groups, dir);
+  const robot::Group& group = model->FindGroup(kMobileGroup);
+  const synergy::SynergyModel approach = synergy::LoadModel(dir + "/models/approach.synm");
+  if (!approach.sector_tree) throw FailedPrecondition("approach.synm has no sector tree");
+  const auto sectors = std::make_shared<const synergy::SectorTree>(*approach.sector_tree);
+  const tasks::Task task = tasks::LoadTask(dir + "/tasks/approach.json");
+  const scene::ScenePtr table = scene::Scene::Load(task.scene_path);
+  const Eigen::Isometry3d table_frame = table->FramePose("table");
+  const int vx = model->FindVariable("base_x_joint"), vy = model->FindVariable("base_y_joint"),
+            vyaw = model->FindVariable("base_yaw_joint");
+  auto set_base = [&](Eigen::VectorXd& s, const Eigen::Isometry3d& base) {
+    s[vx] = base.translation().x();
+    s[vy] = base.translation().y();
+    s[vyaw] = std::atan2(base.linear()(1, 0), base.linear()(0, 0));
+  };
+  Experiment e;
+  e.name = "table5_1";
+  e.title = "Table 5.1 — the approach planner (a) against RRT-Connect (b)";
+  e.date = UtcNow();
+  e.runs_per_planner = opt.Runs(3, 1);
+  e.time_limit_s = opt.Limit(30.0, 2.0);
+  e.seed = 5100;
+  e.setup =
+      "Task `approach`: per run one draw of the 216-point start grid (ρ, φ, θ_t, ψ, cylinder heights), the "
+      "robot standing there with its arms at home; the goal: the base in front of the table (the goal set's "
+      "ranges) with both flanges at the pre-grasp poses of the two cylinders (closed-form IK), the cylinders "
+      "placed in the scene. Group `mobile_upper_body` (base x, y, yaw + arms, 15 coordinates; added to the "
+      "groups text in memory). The approach planner follows the sector tree of approach.synm (" +
+      std::to_string(sectors->num_leaves()) +
+      " sectors), table frame (0.8, 0, 0); RRTConnect plans in "
+      "the same group with the same checker. 2 racing instances, ε = 1 rad, base step 0.3 m. Length: "
+      "Σ |Δq| over base metres and joint radians (the thesis weighs wheel angles).";
+  e.columns = {Prop::kIterations, Prop::kTreeNodes, Prop::kCollisionChecks, Prop::kValidMotionRate,
+               Prop::kLength};
+  e.baseline = 1;
+  e.planners.push_back({"geometric_Approach",
+                        "(a) approach planner (sector tree)",
+                        {},
+                        {},
+                        {{Prop::kSolved, 1.0},
+                         {Prop::kTime, 2.923},
+                         {Prop::kIterations, 290},
+                         {Prop::kCollisionChecks, 2156},
+                         {Prop::kValidMotionRate, 0.7409},
+                         {Prop::kLength, 4.378}},
+                        ""});
+  e.planners.push_back({"geometric_RRTConnect",
+                        "(b) RRTConnect",
+                        {},
+                        {},
+                        {{Prop::kSolved, 1.0},
+                         {Prop::kTime, 11.378},
+                         {Prop::kIterations, 1940},
+                         {Prop::kCollisionChecks, 6532},
+                         {Prop::kValidMotionRate, 0.6332},
+                         {Prop::kLength, 4.731}},
+                        ""});
+  tasks::TaskRng rng(e.seed);
+  for (int run = 0; run < e.runs_per_planner; ++run) {
+    const tasks::TaskPoses poses = tasks::SampleTaskPoses(task, rng);
+    std::vector<scene::SceneChange> changes;
+    for (const tasks::TaskObject& o : task.objects) {
+      const auto it = poses.goal.objects.find(o.name);
+      if (it == poses.goal.objects.end() || o.in_scene) continue;
+      auto obj = std::make_shared<scene::Object>();
+      obj->name = o.name;
+      obj->pose = it->second;
+      scene::ObjectShape shape;
+      shape.geometry = scene::Geometry::Cylinder(o.shape.radius, o.shape.length);
+      obj->shapes.push_back(shape);
+      changes.push_back(scene::SceneChange::Add(obj));
+    }
+    const auto world = collision::CollisionWorld::Build(model, table->Apply(changes));
+    Eigen::VectorXd start = model->HomeState();
+    set_base(start, poses.start.base_world);
+    Eigen::VectorXd goal_state = model->HomeState();
+    set_base(goal_state, poses.goal.base_world);
+    std::vector<server::FlangeTarget> targets;
+    for (tasks::Hand hand : {tasks::Hand::kLeft, tasks::Hand::kRight}) {
+      const tasks::HandTarget& t = poses.goal.hand(hand);
+      if (t.present) targets.push_back({tasks::HandName(hand), t.pregrasp_flange_world});
+    }
+    std::string reason;
+    const std::vector<Eigen::VectorXd> solved =
+        server::SolveFlangeTargets(model, targets, goal_state, 1, &reason);
+    planning::MotionPlanner planner(world, pool);
+    for (int c = 0; c < 2; ++c) {
+      PlannerRecord& p = e.planners[static_cast<std::size_t>(c)];
+      planning::PlanningRequest q;
+      q.group = kMobileGroup;
+      q.start_state = start;
+      q.planner = c == 0 ? planning::kApproach : planning::kRrtConnect;
+      q.approach.sector_tree = sectors;
+      q.approach.table_pose =
+          Eigen::Vector3d(table_frame.translation().x(), table_frame.translation().y(),
+                          std::atan2(table_frame.linear()(1, 0), table_frame.linear()(0, 0)));
+      q.allowed_time = e.time_limit_s;
+      q.seed = e.seed + static_cast<std::uint64_t>(run);
+      q.params.instances = 2;
+      if (run == 0) p.settings = RequestSettings(q, c == 0 ? "approach" : "none");
+      if (solved.empty()) {
+        RunRecord r;
+        r[Prop::kTime] = 0;
+        r[Prop::kSolved] = 0;
+        r[Prop::kStatus] = static_cast<double>(static_cast<int>(planning::PlanningStatus::kInvalidGoal));
+        p.runs.push_back(r);
+        if (p.note.empty())
+          p.note = "draws whose pre-grasp poses IK cannot reach count as failures (" + reason + ")";
+        continue;
+      }
+      q.goal = planning::ConfigurationSet::Single(model->GetGroupValues(group, solved.front()));
+      RunRecord r;
+      try {
+        const planning::PlanningResult res = planner.Plan(q);
+        r = Record(res, 0.0, nullptr);
+        r[Prop::kSamplingTime] = kMissing;
+        if (res.status != planning::PlanningStatus::kSolved && p.note.empty()) {
+          p.note = std::string("first failure: ") + planning::ToString(res.status) + " — " + res.message;
+        }
+      } catch (const std::exception& ex) {
+        r[Prop::kTime] = 0;
+        r[Prop::kSolved] = 0;
+        r[Prop::kStatus] = static_cast<double>(static_cast<int>(planning::PlanningStatus::kInvalidStart));
+        if (p.note.empty()) p.note = std::string("rejected: ") + ex.what();
+      }
+      p.runs.push_back(r);
+    }
+  }
+  const Summary ta = Summarise(e.planners[0], Prop::kTime, false),
+                tb = Summarise(e.planners[1], Prop::kTime, false);
+  e.findings.push_back(
+      "Direction (thesis: the approach planner is faster than RRT-Connect, 2.9 s vs 11.4 s): median " +
+      Num3(ta.median * 1e3) + " ms vs " + Num3(tb.median * 1e3) + " ms — " +
+      (ta.median < tb.median ? "held" : "NOT held") + ".");
+  e.total_seconds = Since(t0);
+  return e;
+}
+
+// ---- driver -----------------------------------------------------------------------------------
+
+struct Suite {
+  Options opt;
+  std::ofstream report;
+  std::vector<TargetFigures> targets;
+  std::vector<std::string> written;
+  std::vector<std::string> skipped;
+  int errors = 0;
+
+  void Emit(const Experiment& e) {
+    const std::string path = opt.out + "/" + e.name + ".log";
+    std::ofstream log(path);
+    WriteOmplLog(e, log);
+    log.close();
+    WriteMarkdown(e, report);
+    report.flush();
+    written.push_back(path);
+    Metric(e.name + "_seconds", e.total_seconds, "s");
+    for (const PlannerRecord& p : e.planners) {
+      const Summary t = Summarise(p, Prop::kTime, false);
+      std::printf("  %-60s success %5.1f %%  median %.4g ms\n", p.label.c_str(), 100 * SuccessRate(p),
+                  t.median * 1e3);
+    }
+    std::fflush(stdout);
+  }
+  bool Wanted(const std::string& name) const { return opt.only.empty() || opt.only.count(name) > 0; }
+  void Run(const std::string& name, const std::function<void()>& fn) {
+    if (!Wanted(name)) return;
+    std::printf("== %s\n", name.c_str());
+    std::fflush(stdout);
+    try {
+      fn();
+    } catch (const std::exception& ex) {
+      ++errors;
+      skipped.push_back(name + ": " + ex.what());
+      std::fprintf(stderr, "%s failed: %s\n", name.c_str(), ex.what());
+    }
+  }
+};
+
+void WriteTargets(Suite& s) {
+  if (s.targets.empty()) return;
+  std::ostream& out = s.report;
+  out << "## Target: Table 4.2 tasks with their own synergies, median planning time <= 5 ms, 100 % success "
+         "within 1 s\n\n";
+  out << "Planning time as the caller waits (task-set sampling with IK + query procedure + race), 10 racing "
+         "instances on the 2-thread pool, over the solved runs (a run without a valid query is no planning "
+         "time). "
+         "The thesis needed 4-14 s.\n\n";
+  out << "| task | runs | success | within 1 s | median | p90 | median without sampling | median sampling | "
+         "median / 5 ms |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const TargetFigures& t : s.targets) {
+    out << "| " << t.task << " | " << t.runs << " | " << Num3(100 * t.success) << " % | "
+        << Num3(100 * t.within_1s) << " % | " << Num3(t.median_s * 1e3) << " ms | " << Num3(t.p90_s * 1e3)
+        << " ms | " << Num3(t.median_core_s * 1e3) << " ms | " << Num3(t.median_sampling_s * 1e3) << " ms | "
+        << (std::isnan(t.median_s) ? std::string("not measurable: no run solved")
+                                   : Num3(t.median_s / 5e-3) + "×")
+        << " |\n";
+    Metric("target_" + t.task + "_median_ms", t.median_s * 1e3, "ms");
+    Metric("target_" + t.task + "_ratio_to_5ms", t.median_s / 5e-3);
+    Metric("target_" + t.task + "_success_within_1s", t.within_1s);
+  }
+  out << "\n";
+}
+
+int RunThesis(const std::vector<std::string>& args, const std::set<std::string>& preset) {
+  Suite s;
+  Options& opt = s.opt;
+  if (const char* env = std::getenv("SYNERGOS_ROBOTS_DIR")) opt.robots = env;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::runtime_error(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--robots") {
+      opt.robots = value();
+    } else if (a == "--out") {
+      opt.out = value();
+    } else if (a == "--runs") {
+      opt.runs = std::max(1, std::atoi(value().c_str()));
+    } else if (a == "--full") {
+      opt.mode = Mode::kFull;
+    } else if (a == "--smoke") {
+      opt.mode = Mode::kSmoke;
+    } else if (a == "--only") {
+      std::stringstream list(value());
+      std::string item;
+      while (std::getline(list, item, ',')) {
+        if (!item.empty()) opt.only.insert(item);
+      }
+    } else {
+      std::fprintf(stderr,
+                   "usage: synergos-bench thesis [--robots DIR] [--out DIR] [--runs N] [--full] [--smoke] "
+                   "[--only table4_2,table4_5,table4_6,table4_8,table4_9,table4_10,table5_1]\n");
+      return 2;
+    }
+  }
+  if (!preset.empty()) opt.only = preset;
+  std::filesystem::create_directories(opt.out);
+  planning::InstallOmplLogHandler();
+  s.report.open(opt.out + "/report.md");
+  const Clock::time_point t0 = Clock::now();
+  s.report << "# Thesis experiments\n\n";
+  s.report << "Generated by `synergos-bench thesis` (" << opt.ModeName() << " mode) on " << HostName() << " ("
+           << CpuInfo() << "), started " << UtcNow() << ".\n\n";
+  planning::ThreadPool pool;
+  Metric("pool_threads", static_cast<double>(pool.size()));
+  std::unique_ptr<Madar> madar;
+  auto need_madar = [&]() -> Madar& {
+    if (!madar) madar = std::make_unique<Madar>(LoadMadar(opt.robots));
+    return *madar;
+  };
+  s.Run("table4_2", [&] {
+    const std::vector<std::string> task_list =
+        opt.mode == Mode::kSmoke ? std::vector<std::string>{"assembly"}
+                                 : std::vector<std::string>{"assembly", "pouring", "box", "bottle"};
+    for (const std::string& t : task_list) {
+      TargetFigures target;
+      s.Emit(Table42Task(need_madar(), opt, pool, t, t == "bottle" ? nullptr : &target));
+      if (t != "bottle") s.targets.push_back(target);
+    }
+    WriteTargets(s);
+  });
+  s.Run("table4_5", [&] { s.Emit(Table45(opt)); });
+  s.Run("table4_6", [&] { s.Emit(Table46(need_madar(), opt, pool)); });
+  s.Run("table4_8", [&] {
+    for (const Experiment& e : Table48(opt)) s.Emit(e);
+  });
+  s.Run("table4_9", [&] { s.Emit(Table49(opt)); });
+  s.Run("table4_10", [&] {
+    for (int which = 1; which <= 3; ++which) s.Emit(Table410Case(need_madar(), opt, pool, which));
+  });
+  s.Run("table5_1", [&] { s.Emit(Table51(opt, pool)); });
+  s.report << "## Not run\n\n";
+  s.report
+      << "- Table 5.3 (hand-arm planner with proper, mismatched and no synergies, bookshelf): the grasp "
+         "configurations close the hand on the object, which the checker reports as collisions until "
+         "per-plan "
+         "allowed collisions exist; the closed postures also collide between fingers at the planning margin "
+         "(docs/planning.md, Chapter 5 limits).\n";
+  for (const std::string& sk : s.skipped) s.report << "- failed: " << sk << "\n";
+  s.report << "\nTotal: " << Num3(Since(t0)) << " s.\n";
+  s.report.close();
+  Metric("thesis_total_seconds", Since(t0), "s");
+  std::printf("report: %s/report.md\n", opt.out.c_str());
+  for (const std::string& w : s.written) std::printf("log: %s\n", w.c_str());
+  return s.errors == 0 ? 0 : 1;
+}
+
+int RunAll(const std::vector<std::string>& args) {
+  return RunThesis(args, {});
+}
+int RunT42(const std::vector<std::string>& args) {
+  return RunThesis(args, {"table4_2"});
+}
+int RunT45(const std::vector<std::string>& args) {
+  return RunThesis(args, {"table4_5"});
+}
+int RunT46(const std::vector<std::string>& args) {
+  return RunThesis(args, {"table4_6"});
+}
+int RunT48(const std::vector<std::string>& args) {
+  return RunThesis(args, {"table4_8"});
+}
+int RunT49(const std::vector<std::string>& args) {
+  return RunThesis(args, {"table4_9"});
+}
+int RunT410(const std::vector<std::string>& args) {
+  return RunThesis(args, {"table4_10"});
+}
+int RunT51(const std::vector<std::string>& args) {
+  return RunThesis(args, {"table5_1"});
+}
+
+}  // namespace
+
+SYNERGOS_BENCH_SUITE("thesis",
+                     "every runnable thesis experiment: OMPL logs + markdown report (--full, --smoke)",
+                     RunAll);
+SYNERGOS_BENCH_SUITE("table4_2", "thesis Table 4.2: ZOS-RRTConnect on Assembly, Pouring, Box (+ Bottle)",
+                     RunT42);
+SYNERGOS_BENCH_SUITE("table4_5", "thesis Table 4.5: HD-RRT* on the planar arm", RunT45);
+SYNERGOS_BENCH_SUITE("table4_6", "thesis Tables 4.6-4.7: HD-RRT* on MADAR in C and B_k, with H", RunT46);
+SYNERGOS_BENCH_SUITE("table4_8", "thesis Table 4.8: modified vs original VF-RRT on four fields", RunT48);
+SYNERGOS_BENCH_SUITE("table4_9", "thesis Table 4.9: FOS planners on the four-region example", RunT49);
+SYNERGOS_BENCH_SUITE("table4_10", "thesis Table 4.10: FOS planners on MADAR's arms (Assembly, Bottle)",
+                     RunT410);
+SYNERGOS_BENCH_SUITE("table5_1", "thesis Table 5.1: approach planner vs RRTConnect (base + arms)", RunT51);
+
+}  // namespace synergos::bench

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Smoke check of the thesis-experiment harness (docs/experiments.md): one run per configuration of
+# Table 4.8 with short caps, then Debian's ompl_benchmark_statistics must turn every log into its
+# SQLite database with one row per run. Usage: thesis_smoke.sh SYNERGOS_BENCH ROBOTS_DIR OUT_DIR
+set -euo pipefail
+bench="$1"
+robots="$2"
+out="$3"
+stats="$(command -v ompl_benchmark_statistics || true)"
+if [ -z "$stats" ]; then
+  echo "ompl_benchmark_statistics not installed (Debian package ompl-demos): skipped"
+  exit 77
+fi
+rm -rf "$out"
+mkdir -p "$out"
+"$bench" thesis --smoke --runs 1 --only table4_8 --robots "$robots" --out "$out" > "$out/bench.txt"
+logs=("$out"/table4_8_*.log)
+[ "${#logs[@]}" -eq 4 ] || { echo "expected 4 logs, got ${#logs[@]}"; exit 1; }
+grep -q "^## Table 4.8 a)" "$out/report.md" || { echo "report.md lacks the Table 4.8 section"; exit 1; }
+/usr/bin/python3 "$stats" -d "$out/benchmark.db" "${logs[@]}" > "$out/stats.txt"
+/usr/bin/python3 - "$out/benchmark.db" <<'PY'
+import sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+experiments = db.execute("SELECT COUNT(*) FROM experiments").fetchone()[0]
+configs = db.execute("SELECT COUNT(*) FROM plannerConfigs").fetchone()[0]
+runs = db.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
+timed = db.execute("SELECT COUNT(*) FROM runs WHERE time IS NOT NULL AND solved IS NOT NULL").fetchone()[0]
+print(f"experiments {experiments}, planner configurations {configs}, runs {runs}")
+assert experiments == 4, experiments
+assert configs == 3, configs
+assert runs == 12 and timed == 12, (runs, timed)
+PY
