@@ -12,6 +12,8 @@ add_executable(synergos-bench
   bench_synergy_math.cc
   bench_trajectory.cc
   bench_trajectory_stream.cc
+  bench_thesis.cc
+  experiment_log.cc
 )
 target_include_directories(synergos-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(synergos-bench PRIVATE synergos::common synergos::ik synergos::synergy)
@@ -19,6 +21,8 @@ target_link_libraries(synergos-bench PRIVATE synergos::collision synergos::robot
 target_link_libraries(synergos-bench PRIVATE synergos::mapping)
 target_link_libraries(synergos-bench PRIVATE synergos::planning)
 target_link_libraries(synergos-bench PRIVATE synergos::trajectory)
+# bench_thesis: task files, model files and the task-set sampling of the server (server/goals.h).
+target_link_libraries(synergos-bench PRIVATE synergos::tasks synergos::synergy_storage synergos::server)
 # bench_hd drives OMPL directly (the planar arm of Fig 4.8).
 target_include_directories(synergos-bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(synergos-bench PRIVATE ${OMPL_LIBRARIES})
@@ -28,3 +32,11 @@ target_link_libraries(synergos-bench PRIVATE synergos::proto_api gRPC::grpc++)
 target_compile_definitions(synergos-bench PRIVATE SYNERGOSD_PATH="$<TARGET_FILE:synergosd>"
   SYNERGOS_BENCH_ROBOTS_DIR="${SYNERGOS_ROBOTS_DIR}")
 add_dependencies(synergos-bench synergosd)
+
+# The thesis harness writes logs that OMPL's own ompl_benchmark_statistics reads (a few seconds).
+if(SYNERGOS_BUILD_TESTS)
+  add_test(NAME thesis_harness_smoke
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/thesis_smoke.sh $<TARGET_FILE:synergos-bench>
+                   ${PROJECT_SOURCE_DIR}/robots ${CMAKE_CURRENT_BINARY_DIR}/thesis_smoke)
+  set_tests_properties(thesis_harness_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS bench)
+endif()
