@@ -259,7 +259,7 @@ void ExecutionEngine::OnState(Controller& c, const v1::ControllerState& s, doubl
   for (Participant& p : e.parts) {
     if (p.part.controller_id != c.id) continue;
     // The report's time on the server's clock, relative to the start.
-    const double t = execution::ToServerClock(s.time_s(), c.clock_offset) - e.start;
+    const double t = execution::ToServerClock(s.time_s(), p.clock_offset) - e.start;
     const execution::Deviation d =
         execution::MeasureDeviation(p.part.sampled.points, p.part.joints, t, q, &p.hint);
     e.max_deviation = std::max(e.max_deviation, d.value);
@@ -366,8 +366,10 @@ v1::ExecutionStatus ExecutionEngine::Submit(PreparedExecution prepared) {
   e->scene_version = prepared.scene_version;
   e->last_event = now;
   for (auto& part : prepared.parts) {
-    controllers_.at(part.controller_id).execution_id = e->id;
+    Controller& c = controllers_.at(part.controller_id);
+    c.execution_id = e->id;
     Participant p;
+    p.clock_offset = c.clock_offset;
     p.part = std::move(part);
     e->parts.push_back(std::move(p));
   }
@@ -659,7 +661,7 @@ void ExecutionEngine::Stream(Execution& e, double now) {
       b->set_first_index(0);
       b->set_final(true);
       for (const auto& point : p.stop_points) {
-        ToSetpoint(point, execution::ToControllerClock(point.time, c.clock_offset), b->add_points());
+        ToSetpoint(point, execution::ToControllerClock(point.time, p.clock_offset), b->add_points());
       }
       Send(c, std::move(m), now);
       p.final_sent = true;
@@ -678,7 +680,7 @@ void ExecutionEngine::Stream(Execution& e, double now) {
            e.start + points[p.next_send].time <= now + timing_.lookahead_s &&
            static_cast<long>(p.next_send) - acked < c.buffer_capacity) {
       ToSetpoint(points[p.next_send],
-                 execution::ToControllerClock(e.start + points[p.next_send].time, c.clock_offset),
+                 execution::ToControllerClock(e.start + points[p.next_send].time, p.clock_offset),
                  b->add_points());
       ++p.next_send;
     }

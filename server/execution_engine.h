@@ -124,6 +124,9 @@ class ExecutionEngine {
  private:
   struct Participant {
     PreparedExecution::Part part;
+    /// The controller's clock offset when the execution was accepted: every setpoint and state of
+    /// this execution is converted with it, so that a new estimate cannot shift its time grid.
+    double clock_offset = 0.0;
     std::size_t next_send = 0;  // next trajectory point to send
     bool final_sent = false;
     std::size_t hint = 0;                                  // interpolation hint of the deviation check

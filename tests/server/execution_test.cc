@@ -348,6 +348,59 @@ TEST_F(ExecutionTest, SucceedsAndTheStreamStaysWithinTheLimits) {
   for (std::size_t j = 0; j < joints.size(); ++j) EXPECT_NEAR(exit[0]["q"][j].get<double>(), goal[j], 1e-3);
 }
 
+TEST_F(ExecutionTest, TimedTrajectoryIsInterpolatedAndFollowed) {
+  SimProcess& sim = StartSim("left_arm", "left_arm", 125, 0.0);
+  // q(t) = q0 + d (3 s^2 - 2 s^3), s = t / T, d = ready - q0: a cubic from rest to rest, given at 4
+  // points with
+  // its exact velocities, so that the server's Hermite interpolation reproduces it.
+  v1::ExecuteRequest req = PathTo("left_arm", "ready", 1.0);
+  const auto joints = GroupJoints("left_arm");
+  std::vector<double> q0(req.trajectory().points(0).positions().begin(),
+                         req.trajectory().points(0).positions().end());
+  const double T = 2.0;
+  const auto ready = NamedValues("ready", joints);
+  req.mutable_trajectory()->clear_points();
+  req.clear_timing();
+  for (double t : {0.0, 0.5, 1.3, T}) {
+    const double s = t / T;
+    auto* p = req.mutable_trajectory()->add_points();
+    p->set_time_from_start_s(t);
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      const double d = ready[j] - q0[j];
+      p->add_positions(q0[j] + d * (3 * s * s - 2 * s * s * s));
+      p->add_velocities(d * (6 * s - 6 * s * s) / T);
+    }
+  }
+  v1::ExecuteResponse resp;
+  const std::string id = Submit(req, &resp);
+  ASSERT_FALSE(id.empty());
+  EXPECT_NEAR(resp.status().duration_s(), T, 1e-12);
+  const Watched w = Watch(id);
+  EXPECT_EQ(w.last.state(), v1::ExecutionStatus::SUCCEEDED) << w.last.reason();
+  // A timed trajectory that is too fast for the limits: refused by the gate, naming the check.
+  for (auto& p : *req.mutable_trajectory()->mutable_points()) {
+    p.set_time_from_start_s(p.time_from_start_s() / 10);
+    for (auto& v : *p.mutable_velocities()) v *= 10;
+  }
+  v1::ExecuteResponse refused;
+  const grpc::Status st = exec_->Execute(Ctx().get(), req, &refused);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("trajectory: refused by the validation gate for controller 'left_arm'"),
+            std::string::npos)
+      << st.error_message();
+  EXPECT_NE(st.error_message().find("velocity"), std::string::npos) << st.error_message();
+  sim.Stop();
+  const Command c = EffectiveCommands(sim);
+  ASSERT_EQ(c.t.size(), 251u);  // 0, 1/125, ..., 2 s
+  const double start = c.t.front();
+  for (std::size_t k = 0; k < c.t.size(); ++k) {
+    const double s = (c.t[k] - start) / T;
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      EXPECT_NEAR(c.q[k][j], q0[j] + (ready[j] - q0[j]) * (3 * s * s - 2 * s * s * s), 1e-9) << "point " << k;
+    }
+  }
+}
+
 TEST_F(ExecutionTest, TwoControllersAtDifferentRatesAndClocksStartTogether) {
   SimProcess& left = StartSim("left_arm", "left_arm", 125, 1000.0);
   SimProcess& right = StartSim("right_arm", "right_arm", 500, -3.5);
