@@ -389,11 +389,11 @@ def case_replicas(args):
             # 5. A replica killed mid-load: its in-flight calls fail UNAVAILABLE, retried (Plan is
             # idempotent) and answered by the other; the rest are served.
             outcomes = []
-            stop_at = time.time() + 6.0
+            stop = threading.Event()
 
             def load_worker(k):
                 n = 0
-                while time.time() < stop_at:
+                while not stop.is_set():
                     rid = "load-%d-%d" % (k, n)
                     n += 1
                     req = demo_plan(m, rid, planner="rrtstar", allowed=0.8)
@@ -412,8 +412,12 @@ def case_replicas(args):
             for t in threads:
                 t.start()
             time.sleep(2.0)
-            killed_at = time.time()
             replicas["a"].kill("KILL")
+            while replicas["a"].running():
+                time.sleep(0.05)
+            killed_at = time.time()  # a is gone: calls started from now on cannot reach it
+            time.sleep(5.0)
+            stop.set()
             for t in threads:
                 t.join()
             failed_codes = [f for (_, _, _, fs) in outcomes for f in fs]
@@ -423,7 +427,9 @@ def case_replicas(args):
             check(len(failed_codes) >= 1, "the killed replica's in-flight calls failed")
             check(all(f == api.grpc.StatusCode.UNAVAILABLE for f in failed_codes),
                   "those calls failed with UNAVAILABLE, the documented code")
-            after = [o for o in outcomes if o[1] > killed_at + 0.5]
+            after = [o for o in outcomes if o[1] > killed_at]
+            print("calls started after the kill: %d, failed attempts among them: %s" %
+                  (len(after), [fs for (_, _, _, fs) in after if fs]))
             check(len(after) >= 4 and all(not fs for (_, _, _, fs) in after),
                   "calls started after the kill are served by the other replica at the first attempt")
             survivors = request_ids(replicas["b"].logs(), "Planning.Plan")
