@@ -33,7 +33,7 @@ from containers import ROOT  # noqa: E402
 LAUNCHER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "synergosd_in_container.py")
 
 
-# ------------------------------------------------------------------ client helpers
+# ------------------------------------------------------------------ client side
 
 class Api:
     """Stubs over one channel; `metadata` is sent with every call (e.g. x-robot-id)."""

@@ -1,4 +1,4 @@
-"""Helpers of the container tests (tests/deploy): podman with the project's containers.conf, the
+"""Shared pieces of the container tests (tests/deploy): podman with the project's containers.conf, the
 image, containers on the host network at free loopback ports, health, logs, clean-up, and the
 Python gRPC client generated from proto/ at test time.
 
