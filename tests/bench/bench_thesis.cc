@@ -423,8 +423,9 @@ Experiment Table42Task(Madar& m, const Options& opt, planning::ThreadPool& pool,
       "into arm configurations by closed-form IK (timed as `sampling`), the query procedure keeps n_c = 10, "
       "10 instances race on the 2-thread pool, the first success wins. Every configuration of a run gets the "
       "same draws and the same seed; \"no synergies\" is OMPL's RRTConnect in the full 12-D space, its "
-      "queries selected with the task's own B_k. ε = 1 rad, motion resolution 0.02 rad. H and U against the "
-      "Free-movement synergy tree.";
+      "queries selected with the task's own B_k (the same queries as ZOS), and once without a box (the first "
+      "10 valid pairs). ε = 1 rad, motion resolution 0.02 rad. H and U against the Free-movement synergy "
+      "tree.";
   e.columns = {Prop::kSamplingTime,    Prop::kQueryTime,     Prop::kSearchTime,    Prop::kValidQueries,
                Prop::kIterations,      Prop::kTreeNodes,     Prop::kLength,        Prop::kValidMotionRate,
                Prop::kCollisionChecks, Prop::kFractionInBox, Prop::kHumanLikeness, Prop::kUpstream};
@@ -513,11 +514,17 @@ Experiment Table42Task(Madar& m, const Options& opt, planning::ThreadPool& pool,
     const Summary c_none = Summarise(e.planners[0], Prop::kCollisionChecks, false);
     const Summary c_own = Summarise(*own_rec, Prop::kCollisionChecks, false);
     std::ostringstream f;
-    f << "Direction (thesis: own synergies need less time and fewer collision checks than none): median time "
-      << Num3(t_none.median * 1e3) << " ms (none) vs " << Num3(t_own.median * 1e3) << " ms (" << own << ") — "
-      << (t_own.median < t_none.median ? "held" : "NOT held") << "; median collision checks "
-      << Num3(c_none.median) << " vs " << Num3(c_own.median) << " — "
-      << (c_own.median < c_none.median ? "held" : "NOT held") << ".";
+    const double s_none = SuccessRate(e.planners[0]), s_own = SuccessRate(*own_rec);
+    f << "Direction (thesis: own synergies need less time and fewer collision checks than none): ";
+    if (!(s_none > 0) || !(s_own > 0)) {
+      f << "not comparable — success " << Num3(100 * s_none) << " % (none) and " << Num3(100 * s_own)
+        << " % (" << own << "); the times of failed runs are how long the query procedure took to give up.";
+    } else {
+      f << "median time " << Num3(t_none.median * 1e3) << " ms (none) vs " << Num3(t_own.median * 1e3)
+        << " ms (" << own << ") — " << (t_own.median < t_none.median ? "held" : "NOT held")
+        << "; median collision checks " << Num3(c_none.median) << " vs " << Num3(c_own.median) << " — "
+        << (c_own.median < c_none.median ? "held" : "NOT held") << ".";
+    }
     e.findings.push_back(f.str());
     if (target != nullptr) {
       target->task = task_name;
