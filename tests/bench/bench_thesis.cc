@@ -996,11 +996,13 @@ const char* const kFosNames[] = {"geometric_FOS-BKPIECE", "geometric_FOS-KPIECE"
 void FosFindings(Experiment& e) {
   const Summary bk = Summarise(e.planners[0], Prop::kTime, false);
   bool fastest = true;
-  for (std::size_t i = 1; i < e.planners.size(); ++i) {
+  const std::size_t n = std::min<std::size_t>(4, e.planners.size());  // the thesis's four planners
+  for (std::size_t i = 1; i < n; ++i) {
     if (Summarise(e.planners[i], Prop::kTime, false).mean <= bk.mean) fastest = false;
   }
   std::string times;
-  for (const PlannerRecord& p : e.planners) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const PlannerRecord& p = e.planners[i];
     times += (times.empty() ? "" : ", ") + p.label + " " + Num3(Summarise(p, Prop::kTime, false).mean * 1e3) +
              " ms";
   }
@@ -1114,6 +1116,8 @@ Experiment Table410Case(Madar& m, const Options& opt, planning::ThreadPool& pool
   }
   e.planners[2].note =
       "ours is the modified VF-RRT (adaptive λ); the thesis's (c) is the original VF-RRT, tuned";
+  // Not in the thesis's table: whether the problem is solvable without a field, same racing.
+  e.planners.push_back({"geometric_RRTConnect", "RRTConnect (reference, no field)", {}, {}, {}, ""});
   collision::CollisionChecker contact_checker(tw.world);
   for (int run = 0; run < e.runs_per_planner; ++run) {
     const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
@@ -1148,15 +1152,15 @@ Experiment Table410Case(Madar& m, const Options& opt, planning::ThreadPool& pool
           "start at home.");
     }
     std::vector<Eigen::VectorXd> winner_path;
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < 5; ++i) {
       PlannerRecord& p = e.planners[static_cast<std::size_t>(i)];
-      if (i < 3) {
+      if (i < 3 || i == 4) {
         planning::PlanningRequest q;
         q.group = "arms";
         q.start_state = start_state;
         if (!home_start) q.start_set = planning::ConfigurationSet::List(sets.start);
         q.goal = planning::ConfigurationSet::List(sets.goal);
-        q.planner = kFosIds[i];
+        q.planner = i == 4 ? planning::kRrtConnect : kFosIds[i];
         q.synergy_tree = tree;
         q.allowed_time = e.time_limit_s;
         q.seed = seed;
