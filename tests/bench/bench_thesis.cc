@@ -423,8 +423,9 @@ Experiment Table42Task(Madar& m, const Options& opt, planning::ThreadPool& pool,
       "into arm configurations by closed-form IK (timed as `sampling`), the query procedure keeps n_c = 10, "
       "10 instances race on the 2-thread pool, the first success wins. Every configuration of a run gets the "
       "same draws and the same seed; \"no synergies\" is OMPL's RRTConnect in the full 12-D space, its "
-      "queries selected with the task's own B_k. ε = 1 rad, motion resolution 0.02 rad. H and U against the "
-      "Free-movement synergy tree.";
+      "queries selected with the task's own B_k (the same queries as ZOS), and once without a box (the first "
+      "10 valid pairs). ε = 1 rad, motion resolution 0.02 rad. H and U against the Free-movement synergy "
+      "tree.";
   e.columns = {Prop::kSamplingTime,    Prop::kQueryTime,     Prop::kSearchTime,    Prop::kValidQueries,
                Prop::kIterations,      Prop::kTreeNodes,     Prop::kLength,        Prop::kValidMotionRate,
                Prop::kCollisionChecks, Prop::kFractionInBox, Prop::kHumanLikeness, Prop::kUpstream};
@@ -513,11 +514,17 @@ Experiment Table42Task(Madar& m, const Options& opt, planning::ThreadPool& pool,
     const Summary c_none = Summarise(e.planners[0], Prop::kCollisionChecks, false);
     const Summary c_own = Summarise(*own_rec, Prop::kCollisionChecks, false);
     std::ostringstream f;
-    f << "Direction (thesis: own synergies need less time and fewer collision checks than none): median time "
-      << Num3(t_none.median * 1e3) << " ms (none) vs " << Num3(t_own.median * 1e3) << " ms (" << own << ") — "
-      << (t_own.median < t_none.median ? "held" : "NOT held") << "; median collision checks "
-      << Num3(c_none.median) << " vs " << Num3(c_own.median) << " — "
-      << (c_own.median < c_none.median ? "held" : "NOT held") << ".";
+    const double s_none = SuccessRate(e.planners[0]), s_own = SuccessRate(*own_rec);
+    f << "Direction (thesis: own synergies need less time and fewer collision checks than none): ";
+    if (!(s_none > 0) || !(s_own > 0)) {
+      f << "not comparable — success " << Num3(100 * s_none) << " % (none) and " << Num3(100 * s_own)
+        << " % (" << own << "); the times of failed runs are how long the query procedure took to give up.";
+    } else {
+      f << "median time " << Num3(t_none.median * 1e3) << " ms (none) vs " << Num3(t_own.median * 1e3)
+        << " ms (" << own << ") — " << (t_own.median < t_none.median ? "held" : "NOT held")
+        << "; median collision checks " << Num3(c_none.median) << " vs " << Num3(c_own.median) << " — "
+        << (c_own.median < c_none.median ? "held" : "NOT held") << ".";
+    }
     e.findings.push_back(f.str());
     if (target != nullptr) {
       target->task = task_name;
@@ -989,11 +996,13 @@ const char* const kFosNames[] = {"geometric_FOS-BKPIECE", "geometric_FOS-KPIECE"
 void FosFindings(Experiment& e) {
   const Summary bk = Summarise(e.planners[0], Prop::kTime, false);
   bool fastest = true;
-  for (std::size_t i = 1; i < e.planners.size(); ++i) {
+  const std::size_t n = std::min<std::size_t>(4, e.planners.size());  // the thesis's four planners
+  for (std::size_t i = 1; i < n; ++i) {
     if (Summarise(e.planners[i], Prop::kTime, false).mean <= bk.mean) fastest = false;
   }
   std::string times;
-  for (const PlannerRecord& p : e.planners) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const PlannerRecord& p = e.planners[i];
     times += (times.empty() ? "" : ", ") + p.label + " " + Num3(Summarise(p, Prop::kTime, false).mean * 1e3) +
              " ms";
   }
@@ -1107,6 +1116,8 @@ Experiment Table410Case(Madar& m, const Options& opt, planning::ThreadPool& pool
   }
   e.planners[2].note =
       "ours is the modified VF-RRT (adaptive λ); the thesis's (c) is the original VF-RRT, tuned";
+  // Not in the thesis's table: whether the problem is solvable without a field, same racing.
+  e.planners.push_back({"geometric_RRTConnect", "RRTConnect (reference, no field)", {}, {}, {}, ""});
   collision::CollisionChecker contact_checker(tw.world);
   for (int run = 0; run < e.runs_per_planner; ++run) {
     const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
@@ -1141,15 +1152,15 @@ Experiment Table410Case(Madar& m, const Options& opt, planning::ThreadPool& pool
           "start at home.");
     }
     std::vector<Eigen::VectorXd> winner_path;
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < 5; ++i) {
       PlannerRecord& p = e.planners[static_cast<std::size_t>(i)];
-      if (i < 3) {
+      if (i < 3 || i == 4) {
         planning::PlanningRequest q;
         q.group = "arms";
         q.start_state = start_state;
         if (!home_start) q.start_set = planning::ConfigurationSet::List(sets.start);
         q.goal = planning::ConfigurationSet::List(sets.goal);
-        q.planner = kFosIds[i];
+        q.planner = i == 4 ? planning::kRrtConnect : kFosIds[i];
         q.synergy_tree = tree;
         q.allowed_time = e.time_limit_s;
         q.seed = seed;
