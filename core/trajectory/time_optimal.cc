@@ -1,532 +1,809 @@
 #include "core/trajectory/time_optimal.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
+// Kunz & Stilman, "Time-optimal trajectory generation for path following with bounded acceleration
+// and velocity", RSS 2012, Sec. IV-VI, in the (s, w = ṡ²) plane (docs/trajectory.md, "Profiles").
+//
+// In that plane a constant path acceleration u = s̈ is a straight line (dw/ds = 2u), and every joint
+// constraint is linear in (u, w) at a given s: |f'_j u + f''_j w| <= a_j, f'_j² w <= v_j². The profile
+// is a chain of such lines ("pieces"), each inside one path segment. Straight segments are integrated
+// in closed form with the exact limits. On blends every step is solved for the extreme admissible u
+// with the constraints at BOTH of its ends (limits reduced by kArcSlack) and then checked against the
+// full limits over its whole length with a bound on the interpolation error, so the limits hold
+// between integration points by construction: no stretch of time is needed afterwards.
+
 namespace synergos::trajectory {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Arc integration step bound, rad of arc: keeps the rotation of f' and f'' within one constant-
-// acceleration interval small, so the limits hold between integration points up to ~1e-5 relative
-// (the remainder is removed by the stretch in ComputeTimeOptimalProfile).
-constexpr double kArcStep = 0.01;
-// Distance between switching-point candidates on an arc, rad of arc.
+// Relative reduction of the velocity and acceleration limits used by the integration on blends. It is
+// the room for the interpolation error of a step (bounded below and checked) and for rounding, so that
+// the full limits hold everywhere. Straight segments use the full limits.
+constexpr double kArcSlack = 1e-4;
+// Largest integration step on a blend, rad of arc.
+constexpr double kMaxArcStep = 0.01;
+// A blend step that fails at this length (rad of arc) means the limit curve is reached.
+constexpr double kMinArcStep = 1e-10;
+// Spacing of the switching-point scan on a blend, rad of arc.
 constexpr double kScanStep = 0.005;
-// Probe distance of the switching-point tests, rad of arc (lines: kLineProbe, their curves are flat).
-constexpr double kArcProbe = 1e-4;
-constexpr double kLineProbe = 1e-6;
-// |f'_j| below which joint j constrains the path velocity only through its curvature term.
-constexpr double kTangentEps = 1e-12;
-// Switching points start this fraction below the limit curve, so that rounding does not put them above.
-constexpr double kBelow = 1.0 - 1e-9;
-// Relative tolerance of the switching tests.
-constexpr double kTestTol = 1e-10;
-// Relative safety on the arc intervals' sampled ratios (5 samples of a ≤ 0.01 rad interval miss the
-// true maximum by less than 1e-6).
-constexpr double kArcRatioSafety = 1.0 + 4e-6;
+// Distance at which the one-sided slopes of the limit curve are taken, rad of arc, and the tolerance of
+// the switching-point conditions (relative to the natural slope scale w / r).
+constexpr double kSlopeStep = 1e-6;
+constexpr double kSlopeTolerance = 1e-7;
+// A joint with |f'_j| at most this constrains the acceleration limit curve only through its curvature
+// term (|f''_j| w <= a_j); the error of that is of the order of |f'_j| relative.
+constexpr double kSingularTangent = 1e-9;
+// Where the admissible interval at the limit curve is evaluated: this fraction below it (in w).
+constexpr double kBelow = 1e-9;
+// Switching points start this fraction below the limit curve (in w).
+constexpr double kSwitchBelow = 1e-6;
+// Bisection steps locating a switching point between two scan points.
+constexpr int kBisections = 32;
+// Relative lowerings of a switching point (of its w) tried when the backward integration from it
+// cannot be completed (docs/trajectory.md, "Local fallback"). The first entry is the switching point
+// itself.
+constexpr double kLowerings[] = {0.0, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 0.1, 0.3, 0.6, 0.9, 1.0};
+// Upper bound on integration steps of one profile: a defect guard, never expected to be reached.
+constexpr std::size_t kMaxSteps = 50'000'000;
 
-struct Node {
-  int seg;
-  double s;
-  double sd;
+// A constant-path-acceleration piece of the profile: w = ṡ² goes linearly from w0 at s0 to w1 at s1
+// (s0 < s1, local to segment `seg`) with s̈ = u.
+struct Piece {
+  int seg = 0;
+  double s0 = 0.0, s1 = 0.0;
+  double w0 = 0.0, w1 = 0.0;
+  double u = 0.0;
+
+  double W(double s) const {
+    if (s1 <= s0) return w1;
+    return w0 + (w1 - w0) * ((s - s0) / (s1 - s0));
+  }
 };
 
-// The limit curves and acceleration bounds of a path (Kunz & Stilman Sec. V).
-class PhasePlane {
+// A point of the phase plane.
+struct Point {
+  int seg = 0;
+  double s = 0.0;
+  double w = 0.0;
+};
+
+// Per-segment data of the limit curves.
+struct SegmentData {
+  bool line = true;
+  double length = 0.0;
+  double radius = 0.0;
+  // Lines: the path-acceleration bound and the velocity limit (in w) of the tightest joint.
+  double line_acc = kInf;
+  double line_wv = kInf;
+  // Blends: amplitude R_j of f'_j = R_j cos(s/r + φ_j), and min_j a_j / R_j, min_j v_j² / R_j².
+  Eigen::VectorXd amplitude;
+  double min_a_over_amp = kInf;
+  double min_v2_over_amp2 = kInf;
+  // Blends: where some f'_j = 0 (the acceleration limit curve is not differentiable there).
+  std::vector<double> singular;
+};
+
+class Integrator {
  public:
-  PhasePlane(const BlendedPath& path, const Eigen::VectorXd& vmax, const Eigen::VectorXd& amax)
-      : path_(path), vmax_(vmax), amax_(amax) {
+  Integrator(const BlendedPath& path, const Eigen::VectorXd& vmax, const Eigen::VectorXd& amax,
+             double time_step)
+      : path_(path), vmax_(vmax), amax_(amax), dt_(time_step) {
     const Eigen::Index n = vmax.size();
-    fp_.resize(n);
-    fpp_.resize(n);
+    va_ = vmax * (1.0 - kArcSlack);
+    aa_ = amax * (1.0 - kArcSlack);
+    va2_ = va_.cwiseProduct(va_);
+    vmax2_ = vmax.cwiseProduct(vmax);
+    segs_.resize(path.segments.size());
+    profile_.reserve(64 * path.segments.size());
+    for (std::size_t g = 0; g < path.segments.size(); ++g) {
+      const PathSegment& ps = path.segments[g];
+      SegmentData& d = segs_[g];
+      d.length = ps.length;
+      d.line = ps.kind == PathSegment::Kind::kLinear;
+      if (d.line) {
+        for (Eigen::Index j = 0; j < n; ++j) {
+          const double x = std::abs(ps.x[j]);
+          if (x == 0.0) continue;
+          d.line_acc = std::min(d.line_acc, amax[j] / x);
+          d.line_wv = std::min(d.line_wv, vmax2_[j] / (x * x));
+        }
+        continue;
+      }
+      d.radius = ps.radius;
+      d.amplitude.resize(n);
+      const double alpha = ps.length / ps.radius;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        // f'_j(s) = y_j cos θ − x_j sin θ, θ = s / r.
+        const double amp = std::hypot(ps.x[j], ps.y[j]);
+        d.amplitude[j] = amp;
+        if (amp == 0.0) continue;
+        d.min_a_over_amp = std::min(d.min_a_over_amp, amax[j] / amp);
+        d.min_v2_over_amp2 = std::min(d.min_v2_over_amp2, vmax2_[j] / (amp * amp));
+        double theta = std::atan2(ps.y[j], ps.x[j]);  // y_j cos θ = x_j sin θ
+        if (theta < 0.0) theta += 3.14159265358979323846;
+        if (theta > 0.0 && theta < alpha) d.singular.push_back(theta * ps.radius);
+      }
+      std::sort(d.singular.begin(), d.singular.end());
+    }
+  }
+
+  PhaseProfile Run();
+
+ private:
+  int num_segments() const { return static_cast<int>(segs_.size()); }
+  double Len(int g) const { return segs_[static_cast<std::size_t>(g)].length; }
+  const SegmentData& Seg(int g) const { return segs_[static_cast<std::size_t>(g)]; }
+
+  // ---- limit curves (Kunz & Stilman Sec. V), in w -------------------------------------------------
+
+  // Velocity limit curve at a blend point: min_j v_j² / f'_j² (reduced limits).
+  double VelocityCurve(const Eigen::VectorXd& fp) const {
+    double best = kInf;
+    for (Eigen::Index j = 0; j < fp.size(); ++j) {
+      const double f2 = fp[j] * fp[j];
+      if (f2 > 0.0) best = std::min(best, va2_[j] / f2);
+    }
+    return best;
+  }
+
+  // Acceleration limit curve at a blend point (Kunz & Stilman Eq. 31-32, in w): the largest w for
+  // which the admissible intervals |u + (f''_j/f'_j) w| <= a_j/|f'_j| of all joints intersect:
+  // pairwise |f''_i/f'_i − f''_j/f'_j| w <= a_i/|f'_i| + a_j/|f'_j|, and |f''_j| w <= a_j where f'_j = 0.
+  //
+  // The pairwise minimum is the root of the concave, piecewise linear
+  //   F(w) = min_i (W_i − r_i w) + min_j (W_j + r_j w)   (r = f''/f', W = a/|f'|),
+  // found by Newton's method from the right: each step is the root of the active pair, which never
+  // undershoots, and it stops at the binding pair after a few O(n) steps.
+  double AccelerationCurve(const Eigen::VectorXd& fp, const Eigen::VectorXd& fpp) {
+    const Eigen::Index n = fp.size();
     ratio_.resize(n);
     width_.resize(n);
-  }
-
-  const PathSegment& segment(int g) const { return path_.segments[static_cast<std::size_t>(g)]; }
-  int num_segments() const { return static_cast<int>(path_.segments.size()); }
-  bool IsLine(int g) const { return segment(g).kind == PathSegment::Kind::kLinear; }
-
-  // Loads f'(s), f''(s) and, per joint with f'_j != 0, the centre −f''_j/f'_j (times sd²) and the
-  // half-width a_j/|f'_j| of its admissible path-acceleration interval.
-  void Load(int g, double s) {
-    segment(g).Derivatives(s, fp_, fpp_);
-    for (Eigen::Index j = 0; j < fp_.size(); ++j) {
-      const double f = fp_[j];
-      if (std::abs(f) < kTangentEps) {
-        width_[j] = -1.0;  // marks "no sd̈ constraint"
+    double best = kInf;
+    Eigen::Index m = 0;
+    Eigen::Index imax = 0, imin = 0;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (std::abs(fp[j]) <= kSingularTangent) {
+        const double c = std::abs(fpp[j]);
+        if (c > 0.0) best = std::min(best, aa_[j] / c);
         continue;
       }
-      ratio_[j] = fpp_[j] / f;
-      width_[j] = amax_[j] / std::abs(f);
+      ratio_[m] = fpp[j] / fp[j];
+      width_[m] = aa_[j] / std::abs(fp[j]);
+      if (ratio_[m] > ratio_[imax]) imax = m;
+      if (ratio_[m] < ratio_[imin]) imin = m;
+      ++m;
     }
-  }
-
-  // True when some joint has f'_j = 0 at the loaded point.
-  bool LoadedSingular() const { return (width_.array() < 0.0).any(); }
-
-  // Velocity limit curve: max sd with |f'_j sd| <= v_j.
-  double LoadedVelocityLimit() const {
-    double best = kInf;
-    for (Eigen::Index j = 0; j < fp_.size(); ++j) {
-      const double f = std::abs(fp_[j]);
-      if (f >= kTangentEps) best = std::min(best, vmax_[j] / f);
-    }
-    return best;
-  }
-
-  // Acceleration limit curve: max sd for which the admissible sd̈ intervals of all joints intersect
-  // (Kunz & Stilman Eq. 31-32): pairs |r_i − r_j| sd² <= w_i + w_j, and |f''_j| sd² <= a_j where
-  // f'_j = 0. Infinite on straight segments.
-  double LoadedAccelerationLimit() const {
-    double best = kInf;
-    const Eigen::Index n = fp_.size();
-    for (Eigen::Index i = 0; i < n; ++i) {
-      if (width_[i] < 0.0) {
-        const double c = std::abs(fpp_[i]);
-        if (c > 0.0) best = std::min(best, std::sqrt(amax_[i] / c));
-        continue;
+    if (m < 2 || !(ratio_[imax] > ratio_[imin])) return best;
+    double w = (width_[imax] + width_[imin]) / (ratio_[imax] - ratio_[imin]);
+    for (int it = 0; it < 64; ++it) {
+      Eigen::Index i = 0, j = 0;
+      double up = kInf, down = kInf;
+      for (Eigen::Index k = 0; k < m; ++k) {
+        const double a = width_[k] - ratio_[k] * w;
+        const double b = width_[k] + ratio_[k] * w;
+        if (a < up) {
+          up = a;
+          i = k;
+        }
+        if (b < down) {
+          down = b;
+          j = k;
+        }
       }
-      for (Eigen::Index j = i + 1; j < n; ++j) {
-        if (width_[j] < 0.0) continue;
-        const double d = std::abs(ratio_[i] - ratio_[j]);
-        if (d > 0.0) best = std::min(best, std::sqrt((width_[i] + width_[j]) / d));
-      }
+      // F(w) >= 0: w is the root. (Not tested with a tolerance: near-singular joints make F's terms
+      // large; their slopes are as large, so the root is still found precisely.)
+      if (up + down >= 0.0 || i == j) break;
+      const double next = (width_[i] + width_[j]) / (ratio_[i] - ratio_[j]);
+      if (!(next < w)) break;
+      w = next;
     }
-    return best;
+    return std::min(best, w);
   }
 
-  // Admissible path accelerations at (loaded s, sd).
-  void LoadedBounds(double sd, double& lo, double& hi) const {
-    lo = -kInf;
-    hi = kInf;
-    const double sd2 = sd * sd;
-    for (Eigen::Index j = 0; j < fp_.size(); ++j) {
-      if (width_[j] < 0.0) continue;
-      const double centre = -ratio_[j] * sd2;
-      lo = std::max(lo, centre - width_[j]);
-      hi = std::min(hi, centre + width_[j]);
-    }
-  }
-
+  // The limit curve min(ALC, VLC) at (g, s): lines have only the velocity limit (full limits).
+  // Remembers the last few values: the switching-point search asks for the same points repeatedly.
   double Limit(int g, double s) {
-    if (IsLine(g)) {
-      Load(g, s);
-      return LoadedVelocityLimit();
+    const SegmentData& d = Seg(g);
+    if (d.line) return d.line_wv;
+    for (const LimitMemo& m : limit_memo_) {
+      if (m.seg == g && m.s == s) return m.value;
     }
-    Load(g, s);
-    return std::min(LoadedVelocityLimit(), LoadedAccelerationLimit());
-  }
-  void Bounds(int g, double s, double sd, double& lo, double& hi) {
-    Load(g, s);
-    LoadedBounds(sd, lo, hi);
-  }
-
-  const Eigen::VectorXd& fp() const { return fp_; }
-  const Eigen::VectorXd& fpp() const { return fpp_; }
-
- private:
-  const BlendedPath& path_;
-  const Eigen::VectorXd& vmax_;
-  const Eigen::VectorXd& amax_;
-  Eigen::VectorXd fp_, fpp_, ratio_, width_;
-};
-
-class ProfileBuilder {
- public:
-  ProfileBuilder(const BlendedPath& path, const Eigen::VectorXd& vmax, const Eigen::VectorXd& amax, double dt)
-      : plane_(path, vmax, amax), dt_(dt) {}
-
-  std::vector<Node> Run() {
-    nodes_.push_back(Node{0, 0.0, 0.0});
-    const int last = plane_.num_segments() - 1;
-    const Node end{last, Len(last), 0.0};
-    // Each round either ends the path or moves the forward front past a switching point.
-    const std::size_t max_rounds = 100000 + 1000 * static_cast<std::size_t>(plane_.num_segments());
-    for (std::size_t round = 0;; ++round) {
-      if (round > max_rounds) throw std::logic_error("time-optimal profile: no progress after many switching points");
-      if (Forward()) {
-        BackwardAndSplice(end);
-        break;
-      }
-      Node sw;
-      if (!FindSwitchingPoint(&sw)) {
-        BackwardAndSplice(end);
-        break;
-      }
-      BackwardAndSplice(sw);
-    }
-    return std::move(nodes_);
+    const Derivatives& f = Derivs(g, s);
+    LimitMemo& m = limit_memo_[limit_next_];
+    limit_next_ = (limit_next_ + 1) % limit_memo_.size();
+    m = LimitMemo{g, s, std::min(VelocityCurve(f.first), AccelerationCurve(f.first, f.second))};
+    return m.value;
   }
 
- private:
-  double Len(int g) const { return plane_.segment(g).length; }
-  double Radius(int g) const { return plane_.segment(g).radius; }
-
-  void Push(const Node& n) {
-    if (!nodes_.empty()) {
-      Node& back = nodes_.back();
-      if (back.seg == n.seg && std::abs(n.s - back.s) <= 1e-14 * std::max(1.0, Len(n.seg))) {
-        back.sd = n.sd;
-        return;
+  // f'(s) and f''(s) of blend g (as PathSegment::Derivatives), from a small cache: integration steps
+  // share their ends.
+  struct Derivatives {
+    int seg = -1;
+    double s = 0.0;
+    Eigen::VectorXd first, second;
+  };
+  const Derivatives& Derivs(int g, double s) {
+    for (std::size_t k = 0; k < deriv_cache_.size(); ++k) {
+      Derivatives& d = deriv_cache_[k];
+      if (d.seg == g && d.s == s) {
+        // Never the next to be overwritten: a step holds its two ends at once.
+        if (deriv_next_ == k) deriv_next_ = (deriv_next_ + 1) % deriv_cache_.size();
+        return d;
       }
     }
-    nodes_.push_back(n);
+    Derivatives& d = deriv_cache_[deriv_next_];
+    deriv_next_ = (deriv_next_ + 1) % deriv_cache_.size();
+    const PathSegment& ps = path_.segments[static_cast<std::size_t>(g)];
+    const double theta = s / ps.radius;
+    const double c = std::cos(theta), sn = std::sin(theta);
+    const double k = -1.0 / ps.radius;
+    const Eigen::Index n = ps.x.size();
+    d.first.resize(n);
+    d.second.resize(n);
+    const double* x = ps.x.data();
+    const double* y = ps.y.data();
+    for (Eigen::Index j = 0; j < n; ++j) {
+      d.first[j] = c * y[j] - sn * x[j];
+      d.second[j] = k * (c * x[j] + sn * y[j]);
+    }
+    d.seg = g;
+    d.s = s;
+    return d;
   }
 
-  // Acceleration bounds of an arc step from (s0, sd0) to s1 (direction +1 forward, −1 backward):
-  // those at the step's middle, intersected with those at both ends (the end state predicted with the
-  // middle's bound) where they are regular, so that the limits hold at both ends of the interval. The
-  // middle stands in at a singular end (f'_j = 0, where joint j drops out of the bounds at the point
-  // itself but not beside it) and where the predicted end lies above the limit curve.
-  void StepBounds(int g, double s0, double s1, double sd0, double direction, double& lo, double& hi) {
-    double lo0, hi0;
-    plane_.Bounds(g, s0, sd0, lo0, hi0);
-    const bool regular0 = !plane_.LoadedSingular() && lo0 <= hi0;
-    plane_.Bounds(g, 0.5 * (s0 + s1), sd0, lo, hi);
-    if (regular0) {
-      lo = std::max(lo, lo0);
-      hi = std::min(hi, hi0);
-    }
-    const double bound = direction > 0.0 ? hi : lo;
-    const double pred = std::sqrt(std::max(0.0, sd0 * sd0 + 2.0 * bound * (s1 - s0)));
-    double lo1, hi1;
-    plane_.Bounds(g, s1, pred, lo1, hi1);
-    if (!plane_.LoadedSingular() && lo1 <= hi1) {
-      lo = std::max(lo, lo1);
-      hi = std::min(hi, hi1);
-    }
-  }
+  // ---- one integration step on a blend -------------------------------------------------------------
 
-  // Forward integration at maximum path acceleration from the last node (Kunz & Stilman Sec. VI-A).
-  // Returns true when the end of the path is reached. Otherwise the limit curve was crossed: a
-  // tentative node above the curve may have been appended, and hit_seg_/hit_s_ name the last valid
-  // position, from which the switching-point search starts.
-  bool Forward() {
-    Node cur = nodes_.back();
-    for (;;) {
-      const double len = Len(cur.seg);
-      if (cur.s >= len) {
-        if (cur.seg + 1 == plane_.num_segments()) return true;
-        const Node next{cur.seg + 1, 0.0, cur.sd};
-        if (cur.sd > plane_.Limit(next.seg, 0.0)) {
-          // The acceleration limit curve drops at the segment boundary (line -> arc).
-          hit_seg_ = next.seg;
-          hit_s_ = 0.0;
-          boundary_hit_ = true;
-          return false;
-        }
-        nodes_.push_back(next);
-        cur = next;
-        continue;
-      }
-      double lo, hi;
-      plane_.Bounds(cur.seg, cur.s, cur.sd, lo, hi);
-      if (plane_.IsLine(cur.seg)) {
-        // Closed form: constant bounds and a constant velocity limit on a straight segment.
-        const double v = plane_.LoadedVelocityLimit();
-        Node n{cur.seg, len, cur.sd};
-        if (cur.sd < v * (1.0 - 1e-12)) {
-          const double ds_hit = (v * v - cur.sd * cur.sd) / (2.0 * hi);
-          if (ds_hit < len - cur.s) {
-            n = Node{cur.seg, cur.s + ds_hit, v};
-          } else {
-            n.sd = std::sqrt(cur.sd * cur.sd + 2.0 * hi * (len - cur.s));
-          }
-        }
-        Push(n);
-        cur = nodes_.back();
-        continue;
-      }
-      double ds = cur.sd * dt_ + 0.5 * std::max(hi, 0.0) * dt_ * dt_;
-      ds = std::min({ds, Radius(cur.seg) * kArcStep, len - cur.s});
-      if (!(ds > 0.0)) ds = std::min(Radius(cur.seg) * kArcStep, len - cur.s);
-      double s1 = cur.s + ds;
-      if (len - s1 <= 1e-14 * std::max(1.0, len)) s1 = len;
-      StepBounds(cur.seg, cur.s, s1, cur.sd, +1.0, lo, hi);
-      const double sd1 = std::sqrt(std::max(0.0, cur.sd * cur.sd + 2.0 * hi * (s1 - cur.s)));
-      plane_.Load(cur.seg, s1);
-      const double v1 = plane_.LoadedVelocityLimit();
-      const double a1 = plane_.LoadedAccelerationLimit();
-      if (sd1 > 0.0 && sd1 <= std::min(v1, a1)) {
-        cur = Node{cur.seg, s1, sd1};
-        nodes_.push_back(cur);
-        continue;
-      }
-      if (sd1 > 0.0 && v1 <= a1) {
-        // On the velocity limit curve: follow it while its slope is an admissible acceleration.
-        const double implied = (v1 * v1 - cur.sd * cur.sd) / (2.0 * (s1 - cur.s));
-        if (implied >= lo) {
-          cur = Node{cur.seg, s1, v1};
-          nodes_.push_back(cur);
-          continue;
-        }
-      }
-      if (sd1 > 0.0) nodes_.push_back(Node{cur.seg, s1, sd1});  // tentative, above the curve
-      hit_seg_ = cur.seg;
-      hit_s_ = cur.s;
-      boundary_hit_ = false;
+  // Intersects [lo, hi] with {u : |a u + b| <= limit}; false when it is empty for every u.
+  static bool Constrain(double a, double b, double limit, double& lo, double& hi) {
+    if (a > 0.0) {
+      lo = std::max(lo, (-limit - b) / a);
+      hi = std::min(hi, (limit - b) / a);
+    } else if (a < 0.0) {
+      lo = std::max(lo, (limit - b) / a);
+      hi = std::min(hi, (-limit - b) / a);
+    } else if (std::abs(b) > limit) {
       return false;
     }
+    return true;
   }
 
-  // Switching-point tests at (g, s) on the limit curve c: the minimum-acceleration trajectory
-  // backward over `h` and forward over `h` must stay at or below the curve.
-  // NOTE: the bounds are taken at the middle of the probe: at a singular point (f'_j = 0, typical at
-  // the ends of a blend) joint j drops out of the bounds at the point itself but not beside it.
-  bool ForwardOk(int g, double s, double c, double h) {
-    double lo, hi;
-    plane_.Bounds(g, s + 0.5 * h, c, lo, hi);
-    const double sd = std::sqrt(std::max(0.0, c * c + 2.0 * lo * h));
-    return sd <= plane_.Limit(g, s + h) + kTestTol * c;
-  }
-  bool BackwardOk(int g, double s, double c, double h) {
-    double lo, hi;
-    plane_.Bounds(g, s - 0.5 * h, c, lo, hi);
-    const double sd = std::sqrt(std::max(0.0, c * c - 2.0 * lo * h));
-    return sd <= plane_.Limit(g, s - h) + kTestTol * c;
-  }
-  double Probe(int g) const {
-    return std::min(plane_.IsLine(g) ? kLineProbe : Radius(g) * kArcProbe, 0.5 * Len(g));
-  }
-
-  // The first switching point after the hit (Kunz & Stilman Sec. VI-B): discontinuities of the
-  // acceleration limit curve at segment boundaries, and on arcs the tangent and singular points of the
-  // acceleration limit curve and the points where the velocity limit curve becomes followable; all
-  // are the points where both tests above pass. Arcs are scanned every kScanStep rad, and where the
-  // forward test changes from failing to passing the change is located by bisection.
-  bool FindSwitchingPoint(Node* out) {
-    const int n = plane_.num_segments();
-    for (int g = hit_seg_; g < n; ++g) {
-      const double start = g == hit_seg_ ? hit_s_ : 0.0;
-      if (g > 0 && (g > hit_seg_ || boundary_hit_)) {
-        const double left = plane_.Limit(g - 1, Len(g - 1));
-        const double right = plane_.Limit(g, 0.0);
-        const double c = std::min(left, right) * kBelow;
-        if (BackwardOk(g - 1, Len(g - 1), c, Probe(g - 1)) && ForwardOk(g, 0.0, c, Probe(g))) {
-          *out = Node{g, 0.0, c};
-          return true;
-        }
+  // A step on blend g over [sa, sb] from the known w at one end (sa when `forward`, else sb), at the
+  // largest (forward) or smallest (backward) constant u for which both ends satisfy the reduced
+  // limits; then the whole step is checked against the full limits: the joint accelerations and
+  // squared velocities are smooth in s with second derivatives bounded by
+  //   |(f'_j u + f''_j w)''| <= R_j (5|u| + w/r) / r²,   |(f'_j² w)''| <= R_j² (2w/r² + 4|u|/r),
+  // so their maxima over the step exceed the larger end value by at most that bound · (sb − sa)²/8.
+  // Returns false when no such u exists (the limit curve is reached) or the check fails.
+  bool ArcStep(int g, double sa, double sb, double w_known, bool forward, Piece* out) {
+    ++steps_;
+    const SegmentData& d = Seg(g);
+    const Derivatives& da = Derivs(g, sa);
+    const Derivatives& db = Derivs(g, sb);
+    const Eigen::VectorXd& fa_ = da.first;
+    const Eigen::VectorXd& fpa_ = da.second;
+    const Eigen::VectorXd& fb_ = db.first;
+    const Eigen::VectorXd& fpb_ = db.second;
+    const double h = sb - sa;
+    const Eigen::Index n = fa_.size();
+    double lo = -kInf, hi = kInf;
+    double u = 0.0, wa = 0.0, wb = 0.0;
+    if (forward) {
+      wa = w_known;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (!Constrain(fa_[j], fpa_[j] * wa, aa_[j], lo, hi)) return false;
+        if (!Constrain(fb_[j] + 2.0 * h * fpb_[j], fpb_[j] * wa, aa_[j], lo, hi)) return false;
       }
-      if (plane_.IsLine(g)) continue;  // flat curves: no interior switching points
-      const double r = Radius(g);
-      const double len = Len(g);
-      const double h = r * kArcProbe;
-      const double step = r * kScanStep;
-      auto forward_at = [&](double s) {
-        const double hh = std::min(h, len - s);
-        return hh > 0.0 && ForwardOk(g, s, plane_.Limit(g, s) * kBelow, hh);
-      };
-      double prev = start;
-      bool prev_ok = forward_at(start);
-      for (double s = start + step; s < len - h; s += step) {
-        const double c = plane_.Limit(g, s) * kBelow;
-        const bool f_ok = ForwardOk(g, s, c, h);
-        if (f_ok && BackwardOk(g, s, c, std::min(h, s))) {
-          *out = Node{g, s, c};
-          return true;
+      lo = std::max(lo, -wa / (2.0 * h));
+      if (!(lo <= hi)) return false;
+      u = std::min(hi, (VelocityCurve(fb_) - wa) / (2.0 * h));
+      if (!(u >= lo)) return false;
+      wb = std::max(0.0, wa + 2.0 * h * u);
+    } else {
+      wb = w_known;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (!Constrain(fb_[j], fpb_[j] * wb, aa_[j], lo, hi)) return false;
+        if (!Constrain(fa_[j] - 2.0 * h * fpa_[j], fpa_[j] * wb, aa_[j], lo, hi)) return false;
+      }
+      hi = std::min(hi, wb / (2.0 * h));
+      if (!(lo <= hi)) return false;
+      u = std::max(lo, (wb - VelocityCurve(fa_)) / (2.0 * h));
+      if (!(u <= hi)) return false;
+      wa = std::max(0.0, wb - 2.0 * h * u);
+    }
+    // Dense check against the full limits.
+    const double r = d.radius;
+    const double wmax = std::max(wa, wb);
+    const double h2 = h * h / 8.0;
+    const double acc_bound = (5.0 * std::abs(u) + wmax / r) / (r * r) * h2;
+    const double vel_bound = (2.0 * wmax / (r * r) + 4.0 * std::abs(u) / r) * h2;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double amp = d.amplitude[j];
+      const double ga = std::abs(fa_[j] * u + fpa_[j] * wa);
+      const double gb = std::abs(fb_[j] * u + fpb_[j] * wb);
+      if (std::max(ga, gb) + amp * acc_bound > amax_[j]) return false;
+      const double va = fa_[j] * fa_[j] * wa;
+      const double vb = fb_[j] * fb_[j] * wb;
+      if (std::max(va, vb) + amp * amp * vel_bound > vmax2_[j]) return false;
+    }
+    *out = Piece{g, sa, sb, wa, wb, u};
+    return true;
+  }
+
+  // Nominal step length on blend g at path velocity² w with |u| about u_scale: at most kMaxArcStep rad
+  // of arc and the time step, and short enough that the interpolation bounds of ArcStep stay within
+  // half of kArcSlack.
+  double NominalArcStep(int g, double w, double u_scale) const {
+    const SegmentData& d = Seg(g);
+    const double r = d.radius;
+    double theta = kMaxArcStep;
+    const double w_est = 2.0 * w + 1e-300;
+    const double acc_den = 5.0 * std::abs(u_scale) + w_est / r;
+    if (acc_den > 0.0) theta = std::min(theta, std::sqrt(4.0 * kArcSlack * d.min_a_over_amp / acc_den));
+    const double vel_den = 2.0 * w_est + 4.0 * std::abs(u_scale) * r;
+    if (vel_den > 0.0) theta = std::min(theta, std::sqrt(8.0 * kArcSlack * d.min_v2_over_amp2 / vel_den));
+    double h = theta * r;
+    const double by_time = std::sqrt(w) * dt_ + 0.5 * std::abs(u_scale) * dt_ * dt_;
+    if (by_time > 0.0) h = std::min(h, by_time);
+    return std::max(h, 1e3 * kMinArcStep * r);
+  }
+
+  // ---- forward integration (Kunz & Stilman Sec. VI-A) ---------------------------------------------
+
+  struct ForwardResult {
+    bool reached_end = false;
+    Point hit;  ///< where the limit curve stopped the integration (the last valid position)
+  };
+
+  // Integrates at the largest admissible path acceleration from `from` (the last point of the
+  // profile), following the velocity limit curve where its slope is admissible, until the path end or
+  // the limit curve.
+  ForwardResult Forward(Point from) {
+    ForwardResult res;
+    Point cur = from;
+    double u_scale = 0.0;
+    for (;;) {
+      if (cur.s >= Len(cur.seg)) {
+        if (cur.seg + 1 == num_segments()) {
+          res.reached_end = true;
+          return res;
         }
-        if (f_ok && !prev_ok) {
-          double a = prev, b = s;
-          for (int it = 0; it < 40 && b - a > 1e-9 * step; ++it) {
+        cur = Point{cur.seg + 1, 0.0, cur.w};
+        continue;
+      }
+      const SegmentData& d = Seg(cur.seg);
+      if (d.line) {
+        // Closed form: full acceleration up to the velocity limit, then cruise.
+        const double len = d.length;
+        const double wv = d.line_wv;
+        double w = std::min(cur.w, wv);
+        if (w < wv) {
+          const double s_v = cur.s + (wv - w) / (2.0 * d.line_acc);
+          if (s_v < len) {
+            Append(Piece{cur.seg, cur.s, s_v, w, wv, d.line_acc});
+            Append(Piece{cur.seg, s_v, len, wv, wv, 0.0});
+            w = wv;
+          } else {
+            const double w1 = std::min(wv, w + 2.0 * d.line_acc * (len - cur.s));
+            Append(Piece{cur.seg, cur.s, len, w, w1, d.line_acc});
+            w = w1;
+          }
+        } else {
+          Append(Piece{cur.seg, cur.s, len, wv, wv, 0.0});
+        }
+        cur = Point{cur.seg, len, w};
+        continue;
+      }
+      // A blend: steps of at most the nominal length, halved on failure.
+      const double len = d.length;
+      const double min_step = kMinArcStep * d.radius;
+      double h = NominalArcStep(cur.seg, cur.w, u_scale);
+      for (;;) {
+        if (cur.s >= len) break;
+        double sb = cur.s + h;
+        if (sb > len - 0.25 * h) sb = len;
+        Piece p;
+        if (ArcStep(cur.seg, cur.s, sb, cur.w, true, &p)) {
+          Append(p);
+          cur = Point{cur.seg, sb, p.w1};
+          u_scale = p.u;
+          h = std::min(2.0 * h, NominalArcStep(cur.seg, cur.w, u_scale));
+          continue;
+        }
+        h *= 0.5;
+        if (h < min_step) {
+          res.hit = cur;
+          return res;
+        }
+        if (steps_ > kMaxSteps) throw std::logic_error("time-optimal profile: too many integration steps");
+      }
+    }
+  }
+
+  // ---- switching points (Kunz & Stilman Sec. VI-B) ------------------------------------------------
+
+  // Smallest admissible u (reduced limits) just below the limit curve at (g, s) of a blend. On the
+  // acceleration limit curve the admissible interval collapses to one value.
+  double CurveLow(int g, double s) {
+    const double w = Limit(g, s) * (1.0 - kBelow);
+    const Derivatives& f = Derivs(g, s);
+    double lo = -kInf, hi = kInf;
+    for (Eigen::Index j = 0; j < f.first.size(); ++j) Constrain(f.first[j], f.second[j] * w, aa_[j], lo, hi);
+    return lo <= hi ? lo : 0.5 * (lo + hi);
+  }
+
+  double SlopeStep(int g) const { return kSlopeStep * Seg(g).radius; }
+  double SlopeTolerance(int g, double w) const { return kSlopeTolerance * w / Seg(g).radius; }
+
+  // The switching-point conditions at (g, s) for w at (or just below) the limit curve, with the curve's
+  // one-sided slopes (in w, over kSlopeStep) and the phase slopes 2u in the middle of those intervals,
+  // so that they hold at points where the curve is not differentiable:
+  //  - backward: the minimum-acceleration trajectory, integrated backward, stays below the curve
+  //    (the curve's left slope <= 2 u_min on the left),
+  //  - forward: some admissible trajectory leaves forward without crossing the curve (the curve's right
+  //    slope >= 2 u_min on the right).
+  // Where w is clearly below the curve on one side (a drop of the curve at a boundary) that side holds.
+  bool BackwardOk(int g, double s, double w) {
+    if (s <= 0.0) {
+      if (g == 0) return true;
+      --g;
+      s = Len(g);
+    }
+    const SegmentData& d = Seg(g);
+    const double l = Limit(g, s);
+    if (d.line) return w <= l;
+    if (w < l * (1.0 - 10.0 * kSwitchBelow)) return true;
+    const double h = std::min(SlopeStep(g), 0.5 * s);
+    const double slope = (l - Limit(g, s - h)) / h;
+    return slope <= 2.0 * CurveLow(g, s - 0.5 * h) + SlopeTolerance(g, l);
+  }
+  bool ForwardOk(int g, double s, double w) {
+    const SegmentData& d = Seg(g);
+    const double l = Limit(g, s);
+    if (d.line) return w <= l;
+    if (w < l * (1.0 - 10.0 * kSwitchBelow)) return true;
+    const double h = std::min(SlopeStep(g), 0.5 * (d.length - s));
+    if (!(h > 0.0)) return true;
+    const double slope = (Limit(g, s + h) - l) / h;
+    return slope >= 2.0 * CurveLow(g, s + 0.5 * h) - SlopeTolerance(g, l);
+  }
+
+  // True when (g, s) lies after `p` on the path (a segment's end is the next one's start).
+  bool After(int g, double s, const Point& p) const {
+    if (g == p.seg) return s > p.s;
+    if (g == p.seg + 1) return s > 0.0 || p.s < Len(p.seg);
+    return g > p.seg;
+  }
+
+  // The first switching point after the hit, and after `not_before` (the previous switching point):
+  //  - discontinuities of the limit curve at segment boundaries (the curvature jumps there),
+  //  - on blends, the points where the acceleration limit curve is not differentiable (f'_j = 0,
+  //    closed form), its tangent points (where the curve's slope equals the only admissible phase
+  //    slope) and the points where the velocity limit curve becomes followable again.
+  // The last two are where the forward condition changes from failing to passing along the curve:
+  // blends are scanned every kScanStep rad and a change is located by bisection. A candidate is a
+  // switching point when both conditions hold. The switching point is placed kSwitchBelow below the
+  // curve (in w), which leaves the integration steps from it room to be admissible at both ends.
+  bool FindSwitchingPoint(const Point& hit, const Point& not_before, Point* out) {
+    const int n = num_segments();
+    auto accept = [&](int g, double s, double w) {
+      *out = Point{g, s, w * (1.0 - kSwitchBelow)};
+      return true;
+    };
+    for (int g = hit.seg; g < n; ++g) {
+      const bool at_start = g > hit.seg || hit.s <= 0.0;
+      if (g > 0 && at_start && After(g, 0.0, not_before)) {
+        const double w = std::min(Limit(g - 1, Len(g - 1)), Limit(g, 0.0));
+        if (BackwardOk(g, 0.0, w) && ForwardOk(g, 0.0, w)) return accept(g, 0.0, w);
+      }
+      const SegmentData& d = Seg(g);
+      if (d.line) continue;  // constant limits: no switching points inside
+      const double len = d.length;
+      const double start = g == hit.seg ? hit.s : 0.0;
+      const double step = kScanStep * d.radius;
+      const double last = len - 2.0 * SlopeStep(g);
+      // Candidates in order: the scan grid and the non-differentiable points.
+      std::size_t next_singular = 0;
+      const std::vector<double>& sing = d.singular;
+      while (next_singular < sing.size() && sing[next_singular] <= start) ++next_singular;
+      double prev_s = start;
+      bool prev_ok = ForwardOk(g, start, Limit(g, start));
+      if (prev_ok && start > 0.0 && After(g, start, not_before) && BackwardOk(g, start, Limit(g, start))) {
+        return accept(g, start, Limit(g, start));
+      }
+      double grid = start + step;
+      for (;;) {
+        double c;
+        if (next_singular < sing.size() && sing[next_singular] < std::min(grid, last)) {
+          c = sing[next_singular++];
+        } else if (grid < last) {
+          c = grid;
+          grid += step;
+        } else {
+          break;
+        }
+        const double wc = Limit(g, c);
+        const bool ok = ForwardOk(g, c, wc);
+        if (ok && !prev_ok) {
+          // Locate the change of the forward condition by bisection.
+          double a = prev_s, b = c;
+          for (int it = 0; it < kBisections; ++it) {
             const double m = 0.5 * (a + b);
-            (forward_at(m) ? b : a) = m;
+            (ForwardOk(g, m, Limit(g, m)) ? b : a) = m;
           }
-          const double cb = plane_.Limit(g, b) * kBelow;
-          if (b > start && BackwardOk(g, b, cb, std::min(h, b))) {
-            *out = Node{g, b, cb};
-            return true;
-          }
+          const double wb = Limit(g, b);
+          if (b < c && After(g, b, not_before) && BackwardOk(g, b, wb)) return accept(g, b, wb);
         }
-        prev = s;
-        prev_ok = f_ok;
+        if (ok && After(g, c, not_before) && BackwardOk(g, c, wc)) return accept(g, c, wc);
+        prev_s = c;
+        prev_ok = ok;
       }
     }
     return false;
   }
 
-  // Backward integration at minimum path acceleration from `start` until it meets the forward
-  // profile; the profile is cut there and continued by the backward part (Kunz & Stilman Sec. VI-C).
-  void BackwardAndSplice(const Node& start) {
-    std::vector<Node> back{start};
-    Node cur = start;
-    std::size_t j = nodes_.size() - 1;
-    bool first_test = true;
-    for (;;) {
-      if (cur.s <= 0.0) {
-        if (cur.seg == 0) throw std::logic_error("time-optimal profile: backward integration missed the forward profile");
-        cur = Node{cur.seg - 1, Len(cur.seg - 1), cur.sd};
-        back.push_back(cur);
+  // ---- backward integration and intersection (Kunz & Stilman Sec. VI-C) ---------------------------
+
+  enum class Backward { kSpliced, kStuck, kAbove };
+
+  // Compares the backward piece `b` with the profile from index k_ leftwards; on an intersection the
+  // profile is cut there and continued by the backward pieces.
+  bool Intersect(const Piece& b) {
+    while (k_ >= 0) {
+      const Piece& p = profile_[static_cast<std::size_t>(k_)];
+      if (p.seg > b.seg || (p.seg == b.seg && p.s0 >= b.s1)) {
+        --k_;
         continue;
       }
-      const int g = cur.seg;
-      double lo, hi;
-      plane_.Bounds(g, cur.s, cur.sd, lo, hi);
-      double s1, sd1;
-      if (plane_.IsLine(g)) {
-        const double v = plane_.LoadedVelocityLimit();
-        s1 = 0.0;
-        sd1 = cur.sd;
-        if (cur.sd < v * (1.0 - 1e-12)) {
-          const double ds_v = (v * v - cur.sd * cur.sd) / (-2.0 * lo);
-          if (ds_v < cur.s) {
-            s1 = cur.s - ds_v;
-            sd1 = v;
-          } else {
-            sd1 = std::sqrt(cur.sd * cur.sd - 2.0 * lo * cur.s);
-          }
+      if (p.seg < b.seg) return false;
+      // Overlap of p and b.
+      const double xr = std::min(p.s1, b.s1);
+      const double xl = std::max(p.s0, b.s0);
+      if (xr < xl) return false;
+      const double dr = b.W(xr) - p.W(xr);
+      const double dl = b.W(xl) - p.W(xl);
+      if (first_compare_) {
+        first_compare_ = false;
+        // The backward trajectory must arrive below the end of the forward one.
+        if (dr > 1e-12 * std::max(p.W(xr), 1e-300)) {
+          above_ = true;
+          return false;
         }
+      }
+      if (dl >= 0.0) {
+        const double x = dr >= 0.0 || dl == dr ? xr : xl + (xr - xl) * (dl / (dl - dr));
+        Splice(b, x);
+        return true;
+      }
+      if (p.s0 <= b.s0) return false;  // continue with the next backward piece
+      --k_;
+    }
+    return false;
+  }
+
+  void Splice(const Piece& b, double x) {
+    const int g = b.seg;
+    while (!profile_.empty()) {
+      const Piece& p = profile_.back();
+      if (p.seg > g || (p.seg == g && p.s0 >= x)) {
+        profile_.pop_back();
       } else {
-        double ds = cur.sd * dt_ + 0.5 * std::max(-lo, 0.0) * dt_ * dt_;
-        ds = std::min({ds, Radius(g) * kArcStep, cur.s});
-        if (!(ds > 0.0)) ds = std::min(Radius(g) * kArcStep, cur.s);
-        s1 = cur.s - ds;
-        if (s1 <= 1e-14 * std::max(1.0, Len(g))) s1 = 0.0;
-        StepBounds(g, cur.s, s1, cur.sd, -1.0, lo, hi);
-        sd1 = std::sqrt(std::max(0.0, cur.sd * cur.sd - 2.0 * lo * (cur.s - s1)));
-        const double limit = plane_.Limit(g, s1);
-        if (sd1 > limit) sd1 = limit;  // a switching point located slightly off: stay on the curve
+        break;
       }
-      // Intersection with the forward intervals of segment g overlapping [s1, cur.s].
-      auto after = [&](const Node& f) { return f.seg > g || (f.seg == g && f.s > cur.s); };
-      while (j > 0 && after(nodes_[j])) --j;
-      for (std::size_t k = j;; --k) {
-        if (k + 1 < nodes_.size()) {
-          const Node& a = nodes_[k];
-          const Node& b = nodes_[k + 1];
-          if (a.seg != g) break;
-          if (b.seg == g && b.s > a.s) {
-            if (b.s < s1) break;
-            const double x_hi = std::min(b.s, cur.s);
-            const double x_lo = std::max(a.s, s1);
-            auto fwd_sq = [&](double x) { return a.sd * a.sd + (b.sd * b.sd - a.sd * a.sd) * (x - a.s) / (b.s - a.s); };
-            auto bwd_sq = [&](double x) {
-              return sd1 * sd1 + (cur.sd * cur.sd - sd1 * sd1) * (x - s1) / (cur.s - s1);
-            };
-            const double d_hi = bwd_sq(x_hi) - fwd_sq(x_hi);
-            const double d_lo = bwd_sq(x_lo) - fwd_sq(x_lo);
-            double x = -1.0;
-            if (first_test && d_hi >= 0.0) {
-              x = x_hi;
-            } else if (d_hi < 0.0 && d_lo >= 0.0) {
-              x = d_lo == d_hi ? x_hi : x_lo + (x_hi - x_lo) * d_lo / (d_lo - d_hi);
-            }
-            first_test = false;
-            if (x >= 0.0) {
-              const double sdx = std::sqrt(std::max(0.0, fwd_sq(x)));
-              nodes_.resize(k + 1);
-              Push(Node{g, x, sdx});
-              for (auto it = back.rbegin(); it != back.rend(); ++it) {
-                if (it->seg == g && it->s <= x) continue;
-                Push(*it);
-              }
-              return;
-            }
-            if (a.s <= s1) break;
-          }
+    }
+    double wx = b.W(x);
+    if (!profile_.empty()) {
+      Piece& p = profile_.back();
+      if (p.seg == g && p.s1 > x) {
+        wx = p.W(x);
+        p.w1 = wx;
+        p.s1 = x;
+      } else if ((p.seg == g && p.s1 == x) || (p.seg == g - 1 && x == 0.0)) {
+        wx = p.w1;
+      }
+    }
+    Piece first = b;
+    first.s0 = x;
+    first.w0 = wx;
+    if (first.s1 > first.s0) profile_.push_back(first);
+    for (auto it = back_.rbegin(); it != back_.rend(); ++it) profile_.push_back(*it);
+  }
+
+  // Integrates backward at the smallest admissible path acceleration from `from` until the profile is
+  // met (then splices) or the limit curve stops it (stuck, *stuck_at set).
+  Backward IntegrateBackward(Point from, Point* stuck_at) {
+    back_.clear();
+    k_ = static_cast<long>(profile_.size()) - 1;
+    first_compare_ = true;
+    above_ = false;
+    Point cur = from;
+    double u_scale = 0.0;
+    auto take = [&](const Piece& p) {
+      if (Intersect(p)) return true;
+      back_.push_back(p);
+      return false;
+    };
+    for (;;) {
+      if (above_) return Backward::kAbove;
+      if (cur.s <= 0.0) {
+        if (cur.seg == 0) {
+          // At the path start the profile is at rest: this is reached only through rounding.
+          *stuck_at = cur;
+          return Backward::kStuck;
         }
-        if (k == 0) break;
+        cur = Point{cur.seg - 1, Len(cur.seg - 1), cur.w};
+        continue;
       }
-      cur = Node{g, s1, sd1};
-      back.push_back(cur);
+      const SegmentData& d = Seg(cur.seg);
+      if (d.line) {
+        const double wv = d.line_wv;
+        const double w = std::min(cur.w, wv);
+        Piece right, left;
+        bool two = false;
+        if (w < wv) {
+          const double s_v = cur.s - (wv - w) / (2.0 * d.line_acc);
+          if (s_v > 0.0) {
+            right = Piece{cur.seg, s_v, cur.s, wv, w, -d.line_acc};
+            left = Piece{cur.seg, 0.0, s_v, wv, wv, 0.0};
+            two = true;
+          } else {
+            right = Piece{cur.seg, 0.0, cur.s, std::min(wv, w + 2.0 * d.line_acc * cur.s), w, -d.line_acc};
+          }
+        } else {
+          right = Piece{cur.seg, 0.0, cur.s, wv, wv, 0.0};
+        }
+        if (take(right)) return Backward::kSpliced;
+        if (above_) return Backward::kAbove;
+        if (two) {
+          if (take(left)) return Backward::kSpliced;
+          if (above_) return Backward::kAbove;
+        }
+        cur = Point{cur.seg, 0.0, two ? wv : right.w0};
+        continue;
+      }
+      const double min_step = kMinArcStep * d.radius;
+      double h = NominalArcStep(cur.seg, cur.w, u_scale);
+      for (;;) {
+        double sa = cur.s - h;
+        if (sa < 0.25 * h) sa = 0.0;
+        Piece p;
+        if (ArcStep(cur.seg, sa, cur.s, cur.w, false, &p)) {
+          if (take(p)) return Backward::kSpliced;
+          if (above_) return Backward::kAbove;
+          cur = Point{cur.seg, sa, p.w0};
+          u_scale = p.u;
+          break;
+        }
+        h *= 0.5;
+        if (h < min_step) {
+          *stuck_at = cur;
+          return Backward::kStuck;
+        }
+        if (steps_ > kMaxSteps) throw std::logic_error("time-optimal profile: too many integration steps");
+      }
     }
   }
 
-  PhasePlane plane_;
+  // Backward integration from a switching point (or the path end), lowering it where needed (the
+  // local fallback). Returns false when the path end was spliced, else true and the point the forward
+  // integration continues from.
+  bool BackwardFrom(Point sp, bool is_end, Point* next) {
+    Point stuck;
+    if (is_end) {
+      const Backward r = IntegrateBackward(sp, &stuck);
+      if (r == Backward::kSpliced) return false;
+      // The backward integration from the end met the limit curve: a switching point before it was
+      // missed. Continue from the point where it stopped, lowered.
+      sp = stuck;
+    }
+    const double w0 = sp.w;
+    for (double lowering : kLowerings) {
+      if (is_end && lowering == 0.0) continue;
+      sp.w = w0 * (1.0 - lowering);
+      if (IntegrateBackward(sp, &stuck) == Backward::kSpliced) {
+        if (lowering > 0.0) {
+          ++lowered_;
+          max_lowering_ = std::max(max_lowering_, lowering);
+        }
+        *next = sp;
+        return true;
+      }
+    }
+    throw std::logic_error("time-optimal profile: the backward integration from rest failed");
+  }
+
+  void Append(const Piece& p) {
+    if (p.s1 > p.s0) profile_.push_back(p);
+  }
+
+  const BlendedPath& path_;
+  const Eigen::VectorXd& vmax_;
+  const Eigen::VectorXd& amax_;
   double dt_;
-  std::vector<Node> nodes_;
-  int hit_seg_ = 0;
-  double hit_s_ = 0.0;
-  bool boundary_hit_ = false;
+  Eigen::VectorXd va_, aa_, va2_, vmax2_;
+  Eigen::VectorXd ratio_, width_;
+  std::array<Derivatives, 4> deriv_cache_;
+  std::size_t deriv_next_ = 0;
+  struct LimitMemo {
+    int seg = -1;
+    double s = 0.0;
+    double value = 0.0;
+  };
+  std::array<LimitMemo, 8> limit_memo_;
+  std::size_t limit_next_ = 0;
+  std::vector<SegmentData> segs_;
+  std::vector<Piece> profile_;
+  std::vector<Piece> back_;
+  long k_ = 0;
+  bool first_compare_ = true;
+  bool above_ = false;
+  std::size_t steps_ = 0;
+  int switching_points_ = 0;
+  int lowered_ = 0;
+  double max_lowering_ = 0.0;
 };
+
+PhaseProfile Integrator::Run() {
+  const int last = num_segments() - 1;
+  const Point end{last, Len(last), 0.0};
+  Point from{0, 0.0, 0.0};
+  Point not_before{0, -1.0, 0.0};
+  const std::size_t max_rounds = 1000 + 10000 * static_cast<std::size_t>(num_segments());
+  for (std::size_t round = 0;; ++round) {
+    if (round > max_rounds)
+      throw std::logic_error("time-optimal profile: no progress after many switching points");
+    const ForwardResult fr = Forward(from);
+    Point sp;
+    if (fr.reached_end || !FindSwitchingPoint(fr.hit, not_before, &sp)) {
+      if (!BackwardFrom(end, true, &from)) break;
+      not_before = from;
+      continue;
+    }
+    ++switching_points_;
+    BackwardFrom(sp, false, &from);
+    not_before = from;
+  }
+
+  PhaseProfile profile;
+  profile.intervals.reserve(profile_.size());
+  double t = 0.0;
+  for (const Piece& p : profile_) {
+    const double ds = p.s1 - p.s0;
+    if (!(ds > 0.0)) continue;
+    const double sd0 = std::sqrt(std::max(0.0, p.w0));
+    const double sd1 = std::sqrt(std::max(0.0, p.w1));
+    const double sum = sd0 + sd1;
+    if (!(sum > 0.0)) throw std::logic_error("time-optimal profile: an interval at rest");
+    PhaseInterval iv;
+    iv.segment = p.seg;
+    iv.s0 = p.s0;
+    iv.s1 = p.s1;
+    iv.sd0 = sd0;
+    iv.sdd = p.u;
+    iv.dt = 2.0 * ds / sum;
+    iv.t0 = t;
+    t += iv.dt;
+    profile.intervals.push_back(iv);
+  }
+  profile.duration = t;
+  profile.switching_points = switching_points_;
+  profile.lowered_switching_points = lowered_;
+  profile.max_lowering = max_lowering_;
+  profile.steps = steps_;
+  return profile;
+}
 
 }  // namespace
 
 PhaseProfile ComputeTimeOptimalProfile(const BlendedPath& path, const Eigen::VectorXd& max_velocity,
                                        const Eigen::VectorXd& max_acceleration, double time_step) {
-  ProfileBuilder builder(path, max_velocity, max_acceleration, time_step);
-  const std::vector<Node> nodes = builder.Run();
-
-  PhaseProfile profile;
-  double t = 0.0;
-  for (std::size_t i = 1; i < nodes.size(); ++i) {
-    const Node& a = nodes[i - 1];
-    const Node& b = nodes[i];
-    if (a.seg != b.seg) continue;
-    const double ds = b.s - a.s;
-    if (!(ds > 0.0)) continue;
-    const double sum = a.sd + b.sd;
-    if (!(sum > 0.0)) throw std::logic_error("time-optimal profile: an interval at rest");
-    PhaseInterval iv;
-    iv.segment = a.seg;
-    iv.s0 = a.s;
-    iv.s1 = b.s;
-    iv.sd0 = a.sd;
-    iv.dt = 2.0 * ds / sum;
-    iv.sdd = (b.sd - a.sd) * sum / (2.0 * ds);
-    iv.t0 = t;
-    t += iv.dt;
-    profile.intervals.push_back(iv);
-  }
-  // NOTE: an interval a few ulps long (where a backward pass met the forward one next to a node)
-  // has an ill-conditioned acceleration; it lasts picoseconds, so it takes its neighbour's.
-  auto& ivs = profile.intervals;
-  for (std::size_t i = 0; i < ivs.size(); ++i) {
-    const PathSegment& seg = path.segments[static_cast<std::size_t>(ivs[i].segment)];
-    if (ivs[i].s1 - ivs[i].s0 > 1e-9 * std::max(1.0, seg.length)) continue;
-    if (i > 0) {
-      ivs[i].sdd = ivs[i - 1].sdd;
-    } else if (i + 1 < ivs.size()) {
-      ivs[i].sdd = ivs[i + 1].sdd;
-    }
-  }
-
-  // Dense check of the limits between integration points. Straight intervals are exact (constant
-  // f', monotone sd); arc intervals are sampled. Any excess is removed by stretching time by k: sd/k,
-  // sdd/k², which scales joint velocities by 1/k and accelerations by 1/k².
-  const Eigen::Index n = max_velocity.size();
-  Eigen::VectorXd fp(n), fpp(n);
-  double ratio_line_v = 0.0, ratio_line_a = 0.0, ratio_arc_v = 0.0, ratio_arc_a = 0.0;
-  for (const PhaseInterval& iv : ivs) {
-    const PathSegment& seg = path.segments[static_cast<std::size_t>(iv.segment)];
-    const bool line = seg.kind == PathSegment::Kind::kLinear;
-    const int samples = line ? 2 : 5;
-    for (int k = 0; k < samples; ++k) {
-      double s, sd, sdd;
-      EvaluateInterval(iv, iv.dt * k / (samples - 1), s, sd, sdd);
-      seg.Derivatives(s, fp, fpp);
-      double rv = 0.0, ra = 0.0;
-      for (Eigen::Index j = 0; j < n; ++j) {
-        rv = std::max(rv, std::abs(fp[j] * sd) / max_velocity[j]);
-        ra = std::max(ra, std::abs(fp[j] * sdd + fpp[j] * sd * sd) / max_acceleration[j]);
-      }
-      if (line) {
-        ratio_line_v = std::max(ratio_line_v, rv);
-        ratio_line_a = std::max(ratio_line_a, ra);
-      } else {
-        ratio_arc_v = std::max(ratio_arc_v, rv);
-        ratio_arc_a = std::max(ratio_arc_a, ra);
-      }
-    }
-  }
-  const double k = std::max({1.0, ratio_line_v, std::sqrt(ratio_line_a), ratio_arc_v * kArcRatioSafety,
-                             std::sqrt(ratio_arc_a * kArcRatioSafety)});
-  if (k > 1.0) {
-    for (PhaseInterval& iv : ivs) {
-      iv.sd0 /= k;
-      iv.sdd /= k * k;
-      iv.dt *= k;
-      iv.t0 *= k;
-    }
-    t *= k;
-  }
-  profile.duration = t;
-  profile.stretch = k;
-  return profile;
+  Integrator integrator(path, max_velocity, max_acceleration, time_step);
+  return integrator.Run();
 }
 
 }  // namespace synergos::trajectory

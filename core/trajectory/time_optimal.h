@@ -25,11 +25,25 @@ struct PhaseInterval {
 struct PhaseProfile {
   std::vector<PhaseInterval> intervals;
   double duration = 0.0;
-  double stretch = 1.0;  ///< see TrajectoryStats::limit_stretch
+  /// Always 1: the limits hold by construction, time is never stretched afterwards. Kept so that
+  /// existing readers of the field keep working (see TrajectoryStats::limit_stretch).
+  double stretch = 1.0;
+  /// Switching points found on the limit curves (Kunz & Stilman Sec. VI-B).
+  int switching_points = 0;
+  /// Switching points (or points where a backward integration met the limit curve) whose path
+  /// velocity was lowered so that the backward integration from them could meet the profile: the
+  /// local fallback of docs/trajectory.md. 0 on almost every path.
+  int lowered_switching_points = 0;
+  /// Largest relative lowering of ṡ² applied by that fallback (0 when none).
+  double max_lowering = 0.0;
+  /// Integration steps attempted on blends (for benchmarks).
+  std::size_t steps = 0;
 };
 
 /// Computes the time-optimal profile of `path` under |q̇_j| <= max_velocity_j and
-/// |q̈_j| <= max_acceleration_j (both > 0), integrating with `time_step` seconds.
+/// |q̈_j| <= max_acceleration_j (both > 0). On blends the integration step is at most `time_step`
+/// seconds and 0.01 rad of arc; straight segments are integrated in closed form. The limits hold at
+/// every instant of the profile, not only at integration points (docs/trajectory.md).
 /// @throws std::logic_error if the integration fails to make progress (a defect, never expected).
 PhaseProfile ComputeTimeOptimalProfile(const BlendedPath& path, const Eigen::VectorXd& max_velocity,
                                        const Eigen::VectorXd& max_acceleration, double time_step);

@@ -252,6 +252,9 @@ Trajectory Parameterize(const std::vector<Eigen::VectorXd>& waypoints, const std
       impl->stats.blends += path.blends;
       const PhaseProfile prof = ComputeTimeOptimalProfile(path, vmax, amax, params.time_step);
       impl->stats.limit_stretch = std::max(impl->stats.limit_stretch, prof.stretch);
+      impl->stats.switching_points += prof.switching_points;
+      impl->stats.lowered_switching_points += prof.lowered_switching_points;
+      impl->stats.max_lowering = std::max(impl->stats.max_lowering, prof.max_lowering);
       for (const PhaseInterval& iv : prof.intervals) {
         Trajectory::Impl::Interval flat;
         flat.path = static_cast<int>(p);

@@ -80,9 +80,15 @@ struct TrajectoryStats {
   int blends = 0;             ///< circular blends (kTimeOptimal)
   int pieces = 0;             ///< rest-to-rest pieces (split at reversals; one per segment for kJerkLimited)
   std::size_t intervals = 0;  ///< constant-acceleration (or constant-jerk) intervals
-  /// Time stretch applied after integration so that sampled blends stay within the limits
-  /// (docs/trajectory.md): 1 when none was needed, typically within 1e-4 of 1.
+  /// Global time stretch applied after integration: always 1 (the limits hold by construction,
+  /// docs/trajectory.md); kept for existing readers.
   double limit_stretch = 1.0;
+  /// kTimeOptimal: switching points found on the limit curves, summed over the pieces.
+  int switching_points = 0;
+  /// kTimeOptimal: switching points lowered by the local fallback (docs/trajectory.md), and the
+  /// largest relative lowering of the path velocity² there (0 when none).
+  int lowered_switching_points = 0;
+  double max_lowering = 0.0;
 };
 
 class Trajectory {

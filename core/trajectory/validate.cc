@@ -438,6 +438,31 @@ ValidationReport ValidateTrajectory(const SampledTrajectory& tr, const std::vect
   return report;
 }
 
+ValidationReport RecheckRemainingPath(const SampledTrajectory& trajectory, double from_time,
+                                      std::uint64_t validated_scene_version,
+                                      const CollisionRecheck& collision) {
+  if (!std::isfinite(from_time)) {
+    throw InvalidArgument("from_time", "expected a finite time in seconds, got " + Num(from_time));
+  }
+  if (!collision.world) throw InvalidArgument("collision.world", "expected a collision world, got none");
+  ValidationReport report;
+  report.scene_version = collision.world->scene()->version();
+  if (report.scene_version == validated_scene_version) return report;
+  // The point in effect at from_time: the last one at or before it (times are increasing).
+  const auto& pts = trajectory.points;
+  const auto it = std::upper_bound(pts.begin(), pts.end(), from_time,
+                                   [](double t, const TrajectoryPoint& p) { return t < p.time; });
+  CollisionRecheck remaining = collision;
+  remaining.from_point = it == pts.begin() ? 0 : static_cast<std::size_t>(it - pts.begin()) - 1;
+  std::optional<Violation> hit = RecheckCollisions(trajectory, remaining, &report.collision_states_checked);
+  if (hit) {
+    hit->message += " (remaining path from t = " + Num(from_time) + " s, validated against scene version " +
+                    std::to_string(validated_scene_version) + ")";
+    report.violations.push_back(std::move(*hit));
+  }
+  return report;
+}
+
 void ThrowIfRefused(const ValidationReport& report) {
   if (report.ok()) return;
   bool malformed = false;

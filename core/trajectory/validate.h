@@ -110,6 +110,21 @@ ValidationReport ValidateTrajectory(const SampledTrajectory& trajectory,
 std::optional<Violation> RecheckCollisions(const SampledTrajectory& trajectory, const CollisionRecheck& collision,
                                            std::size_t* states_checked = nullptr);
 
+/// The re-check of a running execution after a scene update: the part of `trajectory` still to run
+/// from `from_time` (seconds on the trajectory's time axis, as TrajectoryPoint::time) on, i.e. the
+/// point in effect at that time (the last one at or before it, or the first) and every later one with
+/// the straight segments between them, against the collision world of the scene snapshot in
+/// `collision` (its from_point is ignored). When that snapshot's version equals
+/// `validated_scene_version` (the version the trajectory was validated against) the scene has not
+/// changed and nothing is re-checked: the report is ok with collision_states_checked 0. Otherwise a
+/// collision is refused with a kCollision violation naming the point, its time, the scene and its
+/// version and the bodies in contact; ThrowIfRefused maps it to FailedPrecondition. The report's
+/// scene_version is the snapshot's version either way.
+/// @throws InvalidArgument for a non-finite from_time ("from_time") and as RecheckCollisions.
+ValidationReport RecheckRemainingPath(const SampledTrajectory& trajectory, double from_time,
+                                      std::uint64_t validated_scene_version,
+                                      const CollisionRecheck& collision);
+
 /// Does nothing for a valid report. Otherwise throws InvalidArgument (field "trajectory") when any
 /// violation is of a malformed trajectory (finite, joint names, times, limits, final velocity), and
 /// FailedPrecondition when the trajectory is well formed but the state forbids it (start state,

@@ -1,9 +1,12 @@
+#include "core/trajectory/trajectory.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -15,7 +18,6 @@
 #include "core/trajectory/double_s.h"
 #include "core/trajectory/path.h"
 #include "core/trajectory/sampling.h"
-#include "core/trajectory/trajectory.h"
 #include "core/trajectory/validate.h"
 
 namespace synergos::trajectory {
@@ -23,7 +25,9 @@ namespace {
 
 using Eigen::VectorXd;
 
-std::string RobotsDir() { return SYNERGOS_TEST_ROBOTS_DIR; }
+std::string RobotsDir() {
+  return SYNERGOS_TEST_ROBOTS_DIR;
+}
 
 const robot::RobotModelPtr& Madar() {
   static const robot::RobotModelPtr model =
@@ -64,7 +68,8 @@ std::vector<TrajectoryJoint> RandomLimits(const std::vector<TrajectoryJoint>& ba
   return out;
 }
 
-std::vector<VectorXd> RandomWaypoints(const std::vector<TrajectoryJoint>& joints, int count, std::mt19937_64& rng) {
+std::vector<VectorXd> RandomWaypoints(const std::vector<TrajectoryJoint>& joints, int count,
+                                      std::mt19937_64& rng) {
   std::vector<VectorXd> w;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int i = 0; i < count; ++i) {
@@ -79,38 +84,134 @@ std::vector<VectorXd> RandomWaypoints(const std::vector<TrajectoryJoint>& joints
 
 // ---- the 1,000 random paths -----------------------------------------------------------------------
 
-// Every stream of 1,000 random paths (2-10 waypoints within the MADAR arm limits, 6 or 12 joints,
-// random limits, rates 125/333.3/500 Hz) passes the gate: sampled values and divided differences of
-// the positions within the limits (tolerance 1e-6 relative plus the rounding bound of each
-// difference, validate.h), every point within the deviation tolerance of the piecewise-linear path,
-// every blended waypoint passed within it, the end reached at rest.
-TEST(RandomPaths, StreamsRespectLimitsAndDeviation) {
-  const auto left = JointsOfGroup(*Madar(), "left_arm");
+// The limits checked on a stream by finite differences, independently of the gate: sampled
+// velocities and accelerations, first differences of positions (|Δq/Δt| <= v) and second divided
+// differences (2·q[t0, t1, t2] <= a, a weighted mean of q̈). Allowance: 1e-6 relative plus the
+// propagated rounding of positions (1e-13·(1 + |q|) each). Returns the worst ratio to the limit (with
+// the rounding allowance subtracted) and a description of the worst point.
+struct StreamExcess {
+  double worst = 0.0;
+  std::string where;
+};
+StreamExcess CheckStreamByDifferences(const SampledTrajectory& s,
+                                      const std::vector<TrajectoryJoint>& joints) {
+  StreamExcess out;
+  const std::size_t n = s.points.size();
+  auto note = [&](double ratio, std::size_t i, std::size_t j, const char* what) {
+    if (ratio > out.worst) {
+      out.worst = ratio;
+      out.where = std::string(what) + " at point " + std::to_string(i) + " joint " + joints[j].name;
+    }
+  };
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const Eigen::Index k = static_cast<Eigen::Index>(j);
+    const double v = joints[j].max_velocity, a = joints[j].max_acceleration;
+    for (std::size_t i = 0; i < n; ++i) {
+      note(std::abs(s.points[i].velocity[k]) / v, i, j, "sampled velocity");
+      note(std::abs(s.points[i].acceleration[k]) / a, i, j, "sampled acceleration");
+    }
+    std::vector<double> d(n > 0 ? n - 1 : 0), e(d.size());
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      const double dt = s.points[i + 1].time - s.points[i].time;
+      const double q0 = s.points[i].position[k], q1 = s.points[i + 1].position[k];
+      d[i] = (q1 - q0) / dt;
+      e[i] = 2e-13 * (1.0 + std::max(std::abs(q0), std::abs(q1))) / dt;
+      note((std::abs(d[i]) - e[i]) / v, i, j, "first difference");
+    }
+    for (std::size_t i = 0; i + 2 < n; ++i) {
+      const double span = s.points[i + 2].time - s.points[i].time;
+      const double dd = 2.0 * (d[i + 1] - d[i]) / span;
+      note((std::abs(dd) - 2.0 * (e[i] + e[i + 1]) / span) / a, i + 1, j, "second divided difference");
+    }
+  }
+  return out;
+}
+
+// Waypoints of the kinds a planner produces and the corner cases of blending.
+enum class PathKind { kUniform, kWalk, kNearCollinear, kSharpCorners };
+
+std::vector<VectorXd> MakeWaypoints(const std::vector<TrajectoryJoint>& joints, PathKind kind, int count,
+                                    std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Eigen::Index n = static_cast<Eigen::Index>(joints.size());
+  auto clamp = [&](VectorXd q) {
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const auto& jt = joints[static_cast<std::size_t>(j)];
+      q[j] = std::clamp(q[j], std::max(jt.lower, -M_PI), std::min(jt.upper, M_PI));
+    }
+    return q;
+  };
+  auto random_point = [&] {
+    VectorXd q(n);
+    for (Eigen::Index j = 0; j < n; ++j) q[j] = -0.5 * M_PI + M_PI * unit(rng);
+    return clamp(q);
+  };
+  std::vector<VectorXd> w{random_point()};
+  int stalled = 0;  // a straight run into the box's corner: take a random step instead
+  while (static_cast<int>(w.size()) < count) {
+    const VectorXd& last = w.back();
+    VectorXd q(n);
+    if (kind == PathKind::kUniform) {
+      q = random_point();
+    } else if (kind == PathKind::kWalk || w.size() < 2 || stalled > 3) {
+      q = last;
+      for (Eigen::Index j = 0; j < n; ++j) q[j] += unit(rng) - 0.5;
+    } else {
+      const VectorXd dir = (last - w[w.size() - 2]).normalized();
+      VectorXd noise(n);
+      for (Eigen::Index j = 0; j < n; ++j) noise[j] = unit(rng) - 0.5;
+      // Turn angles from 1e-9 to 1e-2 rad off straight ahead (near-collinear) or off straight back
+      // (sharp corners, including reversals that split the path).
+      const double off = std::pow(10.0, -9.0 + 7.0 * unit(rng));
+      const double len = 0.05 + 0.6 * unit(rng);
+      const double sign = kind == PathKind::kNearCollinear ? 1.0 : -1.0;
+      q = last + len * (sign * dir + off * noise.normalized());
+    }
+    q = clamp(q);
+    if ((q - last).norm() > 1e-6) {
+      w.push_back(q);
+      stalled = 0;
+    } else {
+      ++stalled;
+    }
+  }
+  return w;
+}
+
+// One shard of the 1,000 random paths: 12-joint arms with random limits, 2-50 waypoints (most short),
+// uniform, random-walk, near-collinear and sharp-corner paths, streamed at 125, 250 or 500 Hz. Each
+// stream is within the limits by finite differences and passes the gate, every streamed point is
+// within the deviation tolerance of the piecewise-linear path, each blended waypoint is passed within
+// it, the end is reached at rest, and no time stretch is used.
+void RunRandomPaths(int shard, int paths) {
   const auto arms = JointsOfGroup(*Madar(), "arms");
-  std::mt19937_64 rng(20120709);
-  std::uniform_int_distribution<int> waypoint_count(2, 10);
-  const double rates[] = {125.0, 125.0, 1000.0 / 3.0, 500.0};
+  ASSERT_EQ(arms.size(), 12u);
+  std::mt19937_64 rng(20120709 + static_cast<unsigned>(shard));
+  std::uniform_int_distribution<int> few(2, 10), many(11, 50);
+  const double rates[] = {125.0, 250.0, 125.0, 500.0};
   TimeParameterizationParams params;
   const double dev = params.max_deviation;
-  double worst_stretch = 1.0, worst_deviation = 0.0, worst_waypoint = 0.0;
+  double worst_excess = 0.0, worst_deviation = 0.0, worst_waypoint = 0.0;
   std::size_t points = 0;
-  std::vector<double> stretches;
-  for (int run = 0; run < 1000; ++run) {
-    const auto joints = RandomLimits(run % 2 == 0 ? left : arms, rng);
-    // Within ±π of each arm joint (inside the UR5's ±2π), to keep the streams' total length in check.
-    auto box = joints;
-    for (auto& j : box) {
-      j.lower = std::max(j.lower, -M_PI);
-      j.upper = std::min(j.upper, M_PI);
-    }
-    const auto waypoints = RandomWaypoints(box, waypoint_count(rng), rng);
+  int lowered = 0, switching = 0;
+  for (int run = 0; run < paths; ++run) {
+    const auto joints = RandomLimits(arms, rng);
+    const PathKind kind = static_cast<PathKind>(run % 4);
+    const int count = (run / 4) % 8 == 7 ? many(rng) : few(rng);
+    const auto waypoints = MakeWaypoints(joints, kind, count, rng);
+    const double rate = rates[(run / 4) % 4];
     const Trajectory tr = Parameterize(waypoints, joints, params);
-    const SampledTrajectory s = Sample(tr, rates[run % 4]);
+    const SampledTrajectory s = Sample(tr, rate);
     points += s.points.size();
-    worst_stretch = std::max(worst_stretch, tr.stats().limit_stretch);
+    EXPECT_EQ(tr.stats().limit_stretch, 1.0);
+    lowered += tr.stats().lowered_switching_points;
+    switching += tr.stats().switching_points;
 
+    const StreamExcess fd = CheckStreamByDifferences(s, joints);
+    worst_excess = std::max(worst_excess, fd.worst);
+    ASSERT_LE(fd.worst, 1.0 + 1e-6) << "shard " << shard << " run " << run << ": " << fd.where;
     const ValidationReport report = ValidateTrajectory(s, joints, waypoints.front());
-    ASSERT_TRUE(report.ok()) << "run " << run << ": " << report.Summary();
+    ASSERT_TRUE(report.ok()) << "shard " << shard << " run " << run << ": " << report.Summary();
 
     // Distance to the path: to the current segment (tracked as the stream advances), and to the whole
     // polyline only where that is not already within the tolerance.
@@ -124,30 +225,29 @@ TEST(RandomPaths, StreamsRespectLimitsAndDeviation) {
       double d = SegmentDistance(p.position, waypoints[current - 1], waypoints[current]);
       if (d > dev) d = PolylineDistance(p.position, waypoints);
       worst_deviation = std::max(worst_deviation, d);
-      ASSERT_LE(d, dev + 1e-9) << "run " << run << " t " << p.time;
+      ASSERT_LE(d, dev + 1e-9) << "shard " << shard << " run " << run << " t " << p.time;
     }
-    stretches.push_back(tr.stats().limit_stretch);
-    // Each interior waypoint: the sampled trajectory passes within the tolerance. Its closest approach
-    // is found around the closest sample, at 1/200 of the sample period (the chords between 125 Hz
-    // samples on a fast blend cut the corner by their sagitta, so the stream's polyline is not the
-    // measure: a controller interpolates with the velocities too).
+    // Each interior waypoint: the trajectory passes within the tolerance. Its closest approach is found
+    // around the closest sample, at 1/200 of the sample period, then by a ternary search (the chords
+    // between 125 Hz samples on a fast blend cut the corner by their sagitta, so the stream's polyline
+    // is not the measure: a controller interpolates with the velocities too).
     VectorXd q, qd, qdd;
     for (std::size_t w = 1; w + 1 < waypoints.size(); ++w) {
       std::size_t nearest = 0;
       for (std::size_t i = 1; i < s.points.size(); ++i) {
-        if ((s.points[i].position - waypoints[w]).norm() < (s.points[nearest].position - waypoints[w]).norm()) nearest = i;
+        if ((s.points[i].position - waypoints[w]).norm() < (s.points[nearest].position - waypoints[w]).norm())
+          nearest = i;
       }
       auto distance_at = [&](double t) {
         tr.Evaluate(t, q, qd, qdd);
         return (q - waypoints[w]).norm();
       };
-      const double period = 1.0 / rates[run % 4];
+      const double period = 1.0 / rate;
       double best_t = s.points[nearest].time;
       for (int k = -200; k <= 200; ++k) {
         const double t = s.points[nearest].time + k * period / 200.0;
         if (distance_at(t) < distance_at(best_t)) best_t = t;
       }
-      // Then a ternary search within one refinement step either side (the distance is unimodal there).
       double lo = best_t - period / 200.0, hi = best_t + period / 200.0;
       for (int it = 0; it < 80; ++it) {
         const double m1 = lo + (hi - lo) / 3.0, m2 = hi - (hi - lo) / 3.0;
@@ -155,22 +255,121 @@ TEST(RandomPaths, StreamsRespectLimitsAndDeviation) {
       }
       const double best = std::min(distance_at(0.5 * (lo + hi)), distance_at(best_t));
       worst_waypoint = std::max(worst_waypoint, best);
-      ASSERT_LE(best, dev + 1e-9) << "run " << run << " waypoint " << w;
+      ASSERT_LE(best, dev + 1e-9) << "shard " << shard << " run " << run << " waypoint " << w;
     }
     EXPECT_LE((s.points.back().position - waypoints.back()).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_EQ(s.points.back().velocity.cwiseAbs().maxCoeff(), 0.0);
     EXPECT_NEAR(s.points.back().time, tr.duration(), 1e-9);
   }
-  std::sort(stretches.begin(), stretches.end());
-  const double median = stretches[stretches.size() / 2], p99 = stretches[stretches.size() * 99 / 100];
-  std::printf("random paths: %zu points, stretch median %.6f p99 %.6f max %.3f, worst deviation %.3g, worst waypoint "
-              "%.3g\n",
-              points, median, p99, worst_stretch, worst_deviation, worst_waypoint);
-  // The stretch repairs the integration's error on blends (docs/trajectory.md, "Deviations"): the
-  // limits hold whatever it is, but it costs time. Current figures: median ~1.01, p99 ~1.1, with rare
-  // outliers at singular switching points; these bounds catch a regression.
-  EXPECT_LT(median, 1.03);
-  EXPECT_LT(p99, 1.2);
+  std::printf(
+      "random paths shard %d: %d paths, %zu points, worst limit ratio %.12f, %d switching points, %d "
+      "lowered, "
+      "worst deviation %.3g, worst waypoint %.3g\n",
+      shard, paths, points, worst_excess, switching, lowered, worst_deviation, worst_waypoint);
+  // The local fallback (docs/trajectory.md) is for switching points the search misses; on these paths
+  // it is never needed.
+  EXPECT_EQ(lowered, 0);
+}
+
+TEST(RandomPaths, Shard0) {
+  RunRandomPaths(0, 250);
+}
+TEST(RandomPaths, Shard1) {
+  RunRandomPaths(1, 250);
+}
+TEST(RandomPaths, Shard2) {
+  RunRandomPaths(2, 250);
+}
+TEST(RandomPaths, Shard3) {
+  RunRandomPaths(3, 250);
+}
+
+// An independent reference for the time-optimal duration: reachability on a fine grid of the blended
+// path (the maximal ṡ² at each grid point from which the end can still be reached, then the greedy
+// forward pass), with the joint constraints imposed at the grid points only. It is slightly optimistic
+// (nothing is checked between grid points); the profile under test is feasible everywhere. A
+// parameterisation that stretched time or stopped early at switching points would be far slower.
+double ReferenceDuration(const BlendedPath& path, const VectorXd& vmax, const VectorXd& amax) {
+  struct GridPoint {
+    VectorXd fp, fpp;
+    double ds = 0.0;  // to the next point
+  };
+  std::vector<GridPoint> grid;
+  VectorXd fp, fpp;
+  for (const PathSegment& seg : path.segments) {
+    const bool line = seg.kind == PathSegment::Kind::kLinear;
+    const int steps = line ? 400 : std::max(20, static_cast<int>(seg.length / seg.radius / 5e-4));
+    for (int k = 0; k < steps; ++k) {
+      seg.Derivatives(seg.length * k / steps, fp, fpp);
+      grid.push_back(GridPoint{fp, fpp, seg.length / steps});
+    }
+  }
+  path.segments.back().Derivatives(path.segments.back().length, fp, fpp);
+  grid.push_back(GridPoint{fp, fpp, 0.0});
+  auto window = [&](const GridPoint& g, double w, double& lo, double& hi) {
+    lo = -1e300;
+    hi = 1e300;
+    for (Eigen::Index j = 0; j < vmax.size(); ++j) {
+      if (g.fp[j] * g.fp[j] * w > vmax[j] * vmax[j]) return false;
+      const double a = g.fp[j], b = g.fpp[j] * w;
+      if (a == 0.0) {
+        if (std::abs(b) > amax[j]) return false;
+        continue;
+      }
+      const double u1 = (-amax[j] - b) / a, u2 = (amax[j] - b) / a;
+      lo = std::max(lo, std::min(u1, u2));
+      hi = std::min(hi, std::max(u1, u2));
+    }
+    return lo <= hi;
+  };
+  const std::size_t n = grid.size();
+  std::vector<double> k(n, 0.0);
+  for (std::size_t i = n - 1; i-- > 0;) {
+    const double d = grid[i].ds;
+    auto ok = [&](double w) {
+      double lo, hi;
+      if (!window(grid[i], w, lo, hi)) return false;
+      return w + 2.0 * d * lo <= k[i + 1] && w + 2.0 * d * hi >= 0.0;
+    };
+    double a = 0.0, b = 1.0;
+    while (ok(b) && b < 1e12) b *= 2.0;
+    for (int it = 0; it < 60; ++it) (ok(0.5 * (a + b)) ? a : b) = 0.5 * (a + b);
+    k[i] = a;
+  }
+  double t = 0.0, w = 0.0;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    double lo, hi;
+    window(grid[i], w, lo, hi);
+    const double next = std::max(0.0, std::min(k[i + 1], w + 2.0 * grid[i].ds * hi));
+    t += 2.0 * grid[i].ds / (std::sqrt(w) + std::sqrt(next));
+    w = next;
+  }
+  return t;
+}
+
+TEST(TimeOptimal, NearTheFineGridReference) {
+  const auto arms = JointsOfGroup(*Madar(), "arms");
+  std::mt19937_64 rng(99);
+  double worst = 0.0;
+  for (int run = 0; run < 12; ++run) {
+    const auto joints = RandomLimits(arms, rng);
+    const auto w = MakeWaypoints(joints, run % 2 == 0 ? PathKind::kUniform : PathKind::kWalk, 4, rng);
+    TimeParameterizationParams p;
+    p.max_deviation = run % 3 == 0 ? 1e-3 : 0.05;  // small and large blends
+    VectorXd vmax(12), amax(12);
+    for (Eigen::Index j = 0; j < 12; ++j) {
+      vmax[j] = joints[static_cast<std::size_t>(j)].max_velocity;
+      amax[j] = joints[static_cast<std::size_t>(j)].max_acceleration;
+    }
+    double reference = 0.0;
+    for (const BlendedPath& path : BuildBlendedPaths(w, p.max_deviation))
+      reference += ReferenceDuration(path, vmax, amax);
+    const double duration = Parameterize(w, joints, p).duration();
+    worst = std::max(worst, std::abs(duration / reference - 1.0));
+    // Measured: within 6e-4. The old global stretch (median 1.008, p99 1.09) would not pass.
+    EXPECT_NEAR(duration / reference, 1.0, 2e-3) << "run " << run;
+  }
+  std::printf("time-optimal vs fine-grid reference: worst relative difference %.2e\n", worst);
 }
 
 TEST(RandomPaths, JerkLimitedStreamsRespectJerk) {
@@ -301,7 +500,8 @@ TEST(JerkLimited, DoubleSMatchesItsClosedForms) {
   p.jerk_scaling = 0.125;
   TimeParameterizationParams unscaled;
   unscaled.profile = Profile::kJerkLimited;
-  EXPECT_NEAR(Parameterize(line, joints, p).duration(), 2.0 * Parameterize(line, joints, unscaled).duration(), 1e-12);
+  EXPECT_NEAR(Parameterize(line, joints, p).duration(), 2.0 * Parameterize(line, joints, unscaled).duration(),
+              1e-12);
 }
 
 // ---- degenerate paths, topology, subsets -----------------------------------------------------------
@@ -319,8 +519,8 @@ TEST(Degenerate, OneWaypointRepeatedAndCollinear) {
     EXPECT_TRUE(ValidateTrajectory(s, joints, a).ok());
     EXPECT_EQ(Parameterize({a, a, a}, joints, p).duration(), 0.0);
     // Repeated waypoints change nothing.
-    EXPECT_NEAR(Parameterize({a, a, b, b, b, c, c}, joints, p).duration(), Parameterize({a, b, c}, joints, p).duration(),
-                1e-12);
+    EXPECT_NEAR(Parameterize({a, a, b, b, b, c, c}, joints, p).duration(),
+                Parameterize({a, b, c}, joints, p).duration(), 1e-12);
     const SampledTrajectory rep = Sample(Parameterize({a, a, b, b, c}, joints, p), 500.0);
     EXPECT_TRUE(ValidateTrajectory(rep, joints, a).ok()) << ValidateTrajectory(rep, joints, a).Summary();
   }
@@ -378,8 +578,9 @@ TEST(Sampling, SubsetsRatesAndBatches) {
     const char* group;
     double rate;
   };
-  for (const Controller& c : {Controller{"base", 50.0}, Controller{"left_arm", 125.0}, Controller{"right_arm", 500.0},
-                              Controller{"left_hand", 333.0}, Controller{"right_hand", 100.0}}) {
+  for (const Controller& c :
+       {Controller{"base", 50.0}, Controller{"left_arm", 125.0}, Controller{"right_arm", 500.0},
+        Controller{"left_hand", 333.0}, Controller{"right_hand", 100.0}}) {
     const auto joints = JointsOfGroup(model, c.group);
     std::vector<std::string> names;
     for (const auto& j : joints) names.push_back(j.name);
@@ -387,7 +588,8 @@ TEST(Sampling, SubsetsRatesAndBatches) {
     EXPECT_EQ(s.joint_names, names);
     EXPECT_NEAR(s.points[1].time, 1.0 / c.rate, 1e-15);
     VectorXd start(static_cast<Eigen::Index>(names.size()));
-    for (std::size_t k = 0; k < names.size(); ++k) start[static_cast<Eigen::Index>(k)] = s.points[0].position[static_cast<Eigen::Index>(k)];
+    for (std::size_t k = 0; k < names.size(); ++k)
+      start[static_cast<Eigen::Index>(k)] = s.points[0].position[static_cast<Eigen::Index>(k)];
     const ValidationReport r = ValidateTrajectory(s, joints, start);
     EXPECT_TRUE(r.ok()) << c.group << ": " << r.Summary();
   }
@@ -417,18 +619,26 @@ TEST(Inputs, BadInputsAreNamed) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message([&] { Parameterize({a, Vec({NAN, 0.0})}, joints); }).find("waypoints[1]: joint 'j0'"),
+  EXPECT_NE(message([&] {
+              Parameterize({a, Vec({NAN, 0.0})}, joints);
+            }).find("waypoints[1]: joint 'j0'"),
             std::string::npos);
-  EXPECT_NE(message([&] { Parameterize({a, Vec({11.0, 0.0})}, joints); }).find("expected a value in [-10, 10], got 11"),
+  EXPECT_NE(message([&] {
+              Parameterize({a, Vec({11.0, 0.0})}, joints);
+            }).find("expected a value in [-10, 10], got 11"),
             std::string::npos);
-  EXPECT_NE(message([&] { Parameterize({a, Vec({1.0})}, joints); }).find("expected 2 joint values, got 1"),
+  EXPECT_NE(message([&] {
+              Parameterize({a, Vec({1.0})}, joints);
+            }).find("expected 2 joint values, got 1"),
             std::string::npos);
   auto zero = joints;
   zero[1].max_velocity = 0.0;
   EXPECT_NE(message([&] { Parameterize({a}, zero); }).find("joints[1].max_velocity"), std::string::npos);
   TimeParameterizationParams p;
   p.velocity_scaling = 0.0;
-  EXPECT_NE(message([&] { Parameterize({a}, joints, p); }).find("velocity_scaling: expected a value in (0, 1], got 0"),
+  EXPECT_NE(message([&] {
+              Parameterize({a}, joints, p);
+            }).find("velocity_scaling: expected a value in (0, 1], got 0"),
             std::string::npos);
   p = {};
   p.max_deviation = -1.0;
@@ -452,7 +662,9 @@ class GateTest : public ::testing::Test {
     good_ = Sample(Parameterize(waypoints_, joints_), 500.0);
     ASSERT_GT(good_.points.size(), 100u);
   }
-  ValidationReport Gate(const SampledTrajectory& s) const { return ValidateTrajectory(s, joints_, waypoints_[0]); }
+  ValidationReport Gate(const SampledTrajectory& s) const {
+    return ValidateTrajectory(s, joints_, waypoints_[0]);
+  }
   static bool Says(const ValidationReport& r, trajectory::Check c, const std::vector<std::string>& words) {
     for (const Violation& v : r.violations) {
       if (v.check != c) continue;
@@ -478,7 +690,8 @@ TEST_F(GateTest, RejectsNonFiniteValues) {
   SampledTrajectory s = good_;
   s.points[5].velocity[2] = NAN;
   const ValidationReport r = Gate(s);
-  EXPECT_TRUE(Says(r, Check::kFinite, {"finite: point 5", "joint '" + joints_[2].name + "'", "velocity", "nan"}))
+  EXPECT_TRUE(
+      Says(r, Check::kFinite, {"finite: point 5", "joint '" + joints_[2].name + "'", "velocity", "nan"}))
       << r.Summary();
   EXPECT_THROW(ThrowIfRefused(r), InvalidArgument);
 }
@@ -487,7 +700,8 @@ TEST_F(GateTest, RejectsWrongJointNamesAndOrder) {
   SampledTrajectory s = good_;
   std::swap(s.joint_names[1], s.joint_names[2]);
   ValidationReport r = Gate(s);
-  EXPECT_TRUE(Says(r, Check::kJointNames, {"joint 1 expected '" + joints_[1].name + "', got '" + joints_[2].name + "'"}))
+  EXPECT_TRUE(Says(r, Check::kJointNames,
+                   {"joint 1 expected '" + joints_[1].name + "', got '" + joints_[2].name + "'"}))
       << r.Summary();
   s = good_;
   s.joint_names.pop_back();
@@ -508,19 +722,22 @@ TEST_F(GateTest, RejectsLimitExcessOnSamplesAndOnTheStream) {
   SampledTrajectory s = good_;
   s.points[40].velocity[3] = 1.01 * joints_[3].max_velocity;
   ValidationReport r = Gate(s);
-  EXPECT_TRUE(Says(r, Check::kVelocity, {"point 40", joints_[3].name, "sampled |velocity|", "exceeds the limit"}))
+  EXPECT_TRUE(
+      Says(r, Check::kVelocity, {"point 40", joints_[3].name, "sampled |velocity|", "exceeds the limit"}))
       << r.Summary();
   // A sampled acceleration above the limit.
   s = good_;
   s.points[41].acceleration[0] = -2.0 * joints_[0].max_acceleration;
   r = Gate(s);
-  EXPECT_TRUE(Says(r, Check::kAcceleration, {"point 41", joints_[0].name, "sampled |acceleration|"})) << r.Summary();
+  EXPECT_TRUE(Says(r, Check::kAcceleration, {"point 41", joints_[0].name, "sampled |acceleration|"}))
+      << r.Summary();
   // Positions whose differences break the limits although every sampled derivative is fine: a 1 mrad
   // jump is 0.5 rad/s over one 2 ms step plus 250 rad/s².
   s = good_;
   for (std::size_t i = 60; i < s.points.size(); ++i) s.points[i].position[1] += 1e-3;
   r = Gate(s);
-  EXPECT_TRUE(Says(r, Check::kAcceleration, {"point 59", joints_[1].name, "second divided difference"})) << r.Summary();
+  EXPECT_TRUE(Says(r, Check::kAcceleration, {"point 59", joints_[1].name, "second divided difference"}))
+      << r.Summary();
   // The same stream played twice as fast: velocities by 2, accelerations by 4.
   s = good_;
   for (auto& p : s.points) p.time *= 0.5;
@@ -553,7 +770,8 @@ TEST_F(GateTest, RejectsAStartFarFromTheControllerState) {
   VectorXd state = waypoints_[0];
   state[5] += 0.05;
   const ValidationReport r = ValidateTrajectory(good_, joints_, state);
-  EXPECT_TRUE(Says(r, Check::kStartState, {"point 0", joints_[5].name, "from the controller's state"})) << r.Summary();
+  EXPECT_TRUE(Says(r, Check::kStartState, {"point 0", joints_[5].name, "from the controller's state"}))
+      << r.Summary();
   EXPECT_THROW(ThrowIfRefused(r), FailedPrecondition);
 }
 
@@ -561,7 +779,8 @@ TEST_F(GateTest, RejectsANonZeroFinalVelocity) {
   SampledTrajectory s = good_;
   s.points.resize(s.points.size() / 2);  // cut in full motion
   const ValidationReport r = Gate(s);
-  EXPECT_TRUE(Says(r, Check::kFinalVelocity, {"point " + std::to_string(s.points.size() - 1), "final |velocity|"}))
+  EXPECT_TRUE(
+      Says(r, Check::kFinalVelocity, {"point " + std::to_string(s.points.size() - 1), "final |velocity|"}))
       << r.Summary();
 }
 
@@ -583,7 +802,8 @@ TEST_F(GateTest, RejectsACollisionAfterASceneChange) {
   const auto& group = model->FindGroup("left_arm");
   model->SetGroupValues(group, good_.points[at].position, state);
   collision::CollisionChecker probe(empty);
-  const Eigen::Vector3d wrist = probe.LinkPoses(state)[static_cast<std::size_t>(model->FindLink("left_wrist_3_link"))].translation();
+  const Eigen::Vector3d wrist =
+      probe.LinkPoses(state)[static_cast<std::size_t>(model->FindLink("left_wrist_3_link"))].translation();
   auto ball = std::make_shared<scene::Object>();
   ball->name = "ball";
   ball->pose.translation() = wrist;
@@ -597,9 +817,69 @@ TEST_F(GateTest, RejectsACollisionAfterASceneChange) {
   EXPECT_LE(hit, static_cast<long>(at));
   EXPECT_GT(hit, 0);
   EXPECT_THROW(ThrowIfRefused(r), FailedPrecondition);
-  // The remaining path after the ball is free.
-  recheck.from_point = at + 150;
+  // The remaining path after the ball is free (the final state).
+  recheck.from_point = good_.points.size() - 1;
   EXPECT_TRUE(ValidateTrajectory(good_, joints_, waypoints_[0], {}, &recheck).ok());
+
+  // A running execution re-checks its remaining path from a time against the new scene snapshot.
+  const double t_before = good_.points[at / 2].time, t_after = good_.points.back().time;
+  recheck.from_point = 0;
+  ValidationReport rem = RecheckRemainingPath(good_, t_before, 1, recheck);
+  EXPECT_EQ(rem.scene_version, 2u);
+  ASSERT_TRUE(
+      Says(rem, Check::kCollision, {"collision: point", "version 2", "ball", "remaining path from t ="}))
+      << rem.Summary();
+  EXPECT_GE(rem.violations.front().point, static_cast<long>(at / 2));
+  EXPECT_THROW(ThrowIfRefused(rem), FailedPrecondition);
+  // Past the ball: accepted, and it checked only what remains.
+  rem = RecheckRemainingPath(good_, t_after, 1, recheck);
+  EXPECT_TRUE(rem.ok()) << rem.Summary();
+  EXPECT_GT(rem.collision_states_checked, 0u);
+  // Same scene version as validated: nothing changed, nothing to re-check.
+  rem = RecheckRemainingPath(good_, t_before, 2, recheck);
+  EXPECT_TRUE(rem.ok());
+  EXPECT_EQ(rem.collision_states_checked, 0u);
+  EXPECT_THROW(RecheckRemainingPath(good_, NAN, 1, recheck), InvalidArgument);
+}
+
+// Every rejection names the problem: the check, the point and its time, the joint, the value and the
+// limit.
+TEST_F(GateTest, RejectionsNameJointPointValueAndLimit) {
+  SampledTrajectory s = good_;
+  const std::size_t i = 50;
+  s.points[i].velocity[2] = 2.0 * joints_[2].max_velocity;
+  s.points[i + 10].acceleration[4] = -3.0 * joints_[4].max_acceleration;
+  s.points[i + 20].position[1] = joints_[1].lower - 0.5;
+  const ValidationReport r = Gate(s);
+  ASSERT_FALSE(r.ok());
+  for (const Violation& v : r.violations) {
+    if (v.check == Check::kVelocity && v.point == static_cast<long>(i) &&
+        v.message.find("sampled") != std::string::npos) {
+      EXPECT_EQ(v.joint, joints_[2].name);
+    }
+    EXPECT_GE(v.point, 0) << v.message;
+    EXPECT_NE(v.message.find("point " + std::to_string(v.point) + " (t = "), std::string::npos) << v.message;
+    if (!v.joint.empty()) {
+      EXPECT_NE(v.message.find("'" + v.joint + "'"), std::string::npos) << v.message;
+    }
+    if (v.check != Check::kPosition) {
+      EXPECT_GT(v.limit, 0.0) << v.message;
+    }
+  }
+  bool velocity = false, acceleration = false, position = false;
+  for (const Violation& v : r.violations) {
+    std::ostringstream value, limit;
+    value.precision(9);
+    limit.precision(9);
+    value << v.value;
+    limit << v.limit;
+    EXPECT_NE(v.message.find(value.str()), std::string::npos) << v.message;
+    EXPECT_NE(v.message.find(limit.str()), std::string::npos) << v.message;
+    velocity |= v.check == Check::kVelocity && v.joint == joints_[2].name;
+    acceleration |= v.check == Check::kAcceleration && v.joint == joints_[4].name;
+    position |= v.check == Check::kPosition && v.joint == joints_[1].name;
+  }
+  EXPECT_TRUE(velocity && acceleration && position) << r.Summary();
 }
 
 }  // namespace
