@@ -230,8 +230,11 @@ void ExecutionEngine::OnMessage(ControllerStream* stream, const v1::ControllerMe
       break;
     }
     case v1::ControllerMessage::kClockOffset:
-      if (std::isfinite(message.clock_offset().clock_offset_s()))
+      if (std::isfinite(message.clock_offset().clock_offset_s())) {
         c->clock_offset = message.clock_offset().clock_offset_s();
+        const double rtt = message.clock_offset().round_trip_s();
+        c->clock_uncertainty = std::isfinite(rtt) && rtt > 0.0 ? 0.5 * rtt : 0.0;
+      }
       break;
     case v1::ControllerMessage::kState:
       OnState(*c, message.state(), now);
@@ -261,7 +264,8 @@ void ExecutionEngine::OnState(Controller& c, const v1::ControllerState& s, doubl
     // The report's time on the server's clock, relative to the start.
     const double t = execution::ToServerClock(s.time_s(), p.clock_offset) - e.start;
     const execution::Deviation d =
-        execution::MeasureDeviation(p.part.sampled.points, p.part.joints, t, q, &p.hint);
+        execution::MeasurePathDeviation(p.part.sampled.points, p.part.joints, t, p.clock_uncertainty, q,
+                                        &p.hint);
     e.max_deviation = std::max(e.max_deviation, d.value);
     if (const auto fault = execution::DeviationFault(d, p.part.joints, t, e.tolerance)) {
       e.fault_last_state = now;
@@ -370,6 +374,7 @@ v1::ExecutionStatus ExecutionEngine::Submit(PreparedExecution prepared) {
     c.execution_id = e->id;
     Participant p;
     p.clock_offset = c.clock_offset;
+    p.clock_uncertainty = c.clock_uncertainty;
     p.part = std::move(part);
     e->parts.push_back(std::move(p));
   }

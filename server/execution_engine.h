@@ -127,6 +127,9 @@ class ExecutionEngine {
     /// The controller's clock offset when the execution was accepted: every setpoint and state of
     /// this execution is converted with it, so that a new estimate cannot shift its time grid.
     double clock_offset = 0.0;
+    /// Half the round trip of the probe behind that offset: the uncertainty of a report's time,
+    /// used as the deviation check's time window (MeasurePathDeviation).
+    double clock_uncertainty = 0.0;
     std::size_t next_send = 0;  // next trajectory point to send
     bool final_sent = false;
     std::size_t hint = 0;                                  // interpolation hint of the deviation check
@@ -162,6 +165,7 @@ class ExecutionEngine {
     double rate_hz = 0.0;
     int buffer_capacity = 1000;
     double clock_offset = 0.0;
+    double clock_uncertainty = 0.0;  // half the reported round trip, s
     execution::HeartbeatMonitor heartbeat;
     bool has_state = false;
     Eigen::VectorXd positions;

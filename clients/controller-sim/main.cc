@@ -307,7 +307,7 @@ class Simulator {
       if (o_.exit_after > 0 && t - begin > o_.exit_after) break;
       if (now >= next_probe) {
         Probe();
-        next_probe = now + (++probes < 5 ? 0.02 : 1.0);
+        next_probe = now + (++probes < 10 ? 0.01 : 1.0);
       }
       std::unique_lock<std::mutex> lock(mutex_);
       if (offset_dirty_) {
@@ -364,7 +364,8 @@ class Simulator {
             started_ = true;
             if (first_start_ < 0) first_start_ = t;
             log_.Line("{\"ev\":\"start\",\"exec\":\"" + execution_ + "\",\"t\":" + Num(t) +
-                      ",\"first_point_t\":" + Num(queue_.front().time) + ",\"offset\":" + Num(offset_) + "}");
+                      ",\"first_point_t\":" + Num(queue_.front().time) + ",\"offset\":" + Num(offset_) +
+                      ",\"offset_rtt\":" + Num(offset_rtt_) + "}");
           }
           if (queue_.size() >= 2) {
             Hermite(queue_[0], queue_[1], ts, sp, spv);

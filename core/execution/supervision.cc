@@ -1,5 +1,6 @@
 #include "core/execution/supervision.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -50,6 +51,54 @@ Deviation MeasureDeviation(const std::vector<trajectory::TrajectoryPoint>& point
     }
   }
   return out;
+}
+
+Deviation MeasurePathDeviation(const std::vector<trajectory::TrajectoryPoint>& points,
+                               const std::vector<trajectory::TrajectoryJoint>& joints, double t,
+                               double window, const Eigen::VectorXd& reported, std::size_t* hint) {
+  Deviation best = MeasureDeviation(points, joints, t, reported, hint);
+  if (!(window > 0.0) || points.empty()) return best;  // NaN or non-positive: no window
+  window = std::min(window, kMaxDeviationWindow);
+  const std::size_t start_hint = hint != nullptr ? *hint : 0;
+  const auto at = [&](double tau) {
+    std::size_t local = start_hint;
+    return MeasureDeviation(points, joints, tau, reported, &local);
+  };
+  // A coarse scan of the window, then a golden-section refinement around its best sample (the
+  // largest joint deviation is unimodal there for the smooth setpoint interpolation).
+  constexpr int kSamples = 16;
+  const double step = 2.0 * window / kSamples;
+  double best_tau = t;
+  for (int k = 0; k <= kSamples; ++k) {
+    const double tau = t - window + step * k;
+    const Deviation d = at(tau);
+    if (d.value < best.value) {
+      best = d;
+      best_tau = tau;
+    }
+  }
+  double a = std::max(t - window, best_tau - step), b = std::min(t + window, best_tau + step);
+  constexpr double kInvPhi = 0.6180339887498949;
+  double c = b - kInvPhi * (b - a), e = a + kInvPhi * (b - a);
+  Deviation dc = at(c), de = at(e);
+  for (int it = 0; it < 24; ++it) {
+    if (dc.value < de.value) {
+      b = e;
+      e = c;
+      de = dc;
+      c = b - kInvPhi * (b - a);
+      dc = at(c);
+    } else {
+      a = c;
+      c = e;
+      dc = de;
+      e = a + kInvPhi * (b - a);
+      de = at(e);
+    }
+  }
+  if (dc.value < best.value) best = dc;
+  if (de.value < best.value) best = de;
+  return best;
 }
 
 std::optional<std::string> DeviationFault(const Deviation& deviation,

@@ -51,6 +51,21 @@ Deviation MeasureDeviation(const std::vector<trajectory::TrajectoryPoint>& point
                            const std::vector<trajectory::TrajectoryJoint>& joints, double t,
                            const Eigen::VectorXd& reported, std::size_t* hint = nullptr);
 
+/// Largest time window MeasurePathDeviation accepts, s: a clock uncertainty beyond it is not
+/// allowed to hide a real deviation (a controller with a worse clock estimate should re-probe).
+inline constexpr double kMaxDeviationWindow = 0.02;
+
+/// The deviation of `reported` at `t` from the setpoints anywhere in [t − window, t + window]:
+/// the smallest MeasureDeviation over the window (a 16-step scan refined by golden section).
+/// The window is the uncertainty of the report's time on the server's clock (half the round trip of
+/// the probe behind the controller's clock offset), clamped to [0, kMaxDeviationWindow]; with a
+/// zero window this is MeasureDeviation at t. A controller that is on the path but whose clock is
+/// estimated a few ms off is therefore not aborted, while one off the path still is.
+/// @throws InvalidArgument ("positions") for a wrong size.
+Deviation MeasurePathDeviation(const std::vector<trajectory::TrajectoryPoint>& points,
+                               const std::vector<trajectory::TrajectoryJoint>& joints, double t,
+                               double window, const Eigen::VectorXd& reported, std::size_t* hint = nullptr);
+
 /// The fault message of a deviation beyond `tolerance`, or nothing: "joint 'J' deviates D from the
 /// trajectory at t = T s (expected E, reported R; path tolerance TOL)".
 std::optional<std::string> DeviationFault(const Deviation& deviation,

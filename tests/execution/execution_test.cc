@@ -233,6 +233,16 @@ TEST(Supervision, DeviationAgainstInterpolatedSetpointsWrapsContinuousJoints) {
   d = MeasureDeviation(pts, joints, 0.5, Eigen::Vector2d(NAN, 3.1));
   EXPECT_TRUE(std::isinf(d.value));
   EXPECT_THROW(MeasureDeviation(pts, joints, 0.5, Eigen::Vector3d::Zero()), InvalidArgument);
+
+  // On the path 5 ms later (1 rad/s): a timed deviation of 5e-3 without a window, none with a 6 ms
+  // window; a position off the path stays a deviation whatever the window; the window is clamped.
+  const Eigen::Vector2d late(0.505, 3.1);
+  EXPECT_NEAR(MeasurePathDeviation(pts, joints, 0.5, 0.0, late).value, 5e-3, 1e-9);
+  EXPECT_NEAR(MeasurePathDeviation(pts, joints, 0.5, 0.006, late).value, 0.0, 1e-6);
+  EXPECT_NEAR(MeasurePathDeviation(pts, joints, 0.5, 0.006, Eigen::Vector2d(0.505, 3.11)).value, 0.01, 1e-6);
+  EXPECT_NEAR(MeasurePathDeviation(pts, joints, 0.5, 1.0, Eigen::Vector2d(0.6, 3.1)).value,
+              0.1 - kMaxDeviationWindow, 1e-9);
+  EXPECT_THROW(MeasurePathDeviation(pts, joints, 0.5, 0.01, Eigen::Vector3d::Zero()), InvalidArgument);
 }
 
 TEST(StartSync, StartTimesOffsetsAndGrids) {

@@ -419,17 +419,23 @@ TEST_F(ExecutionTest, TwoControllersAtDifferentRatesAndClocksStartTogether) {
   // On the common clock (each simulator's clock minus its offset).
   const double tl = ls[0]["t"].get<double>() - 1000.0, tr = rs[0]["t"].get<double>() + 3.5;
   const double start = w.last.start_time_s();
-  // Within one control period of the slower controller (+1 ms for the two clock estimates).
-  EXPECT_LE(std::abs(tl - tr), 1.0 / 125 + 1e-3)
-      << "left " << tl - start << " s, right " << tr - start << " s";
-  // Each starts at its first tick at or after the common start time (clock estimates within 1 ms).
-  EXPECT_GE(tl, start - 1e-3);
-  EXPECT_LE(tl, start + 1.0 / 125 + 1e-3);
-  EXPECT_GE(tr, start - 1e-3);
-  EXPECT_LE(tr, start + 1.0 / 500 + 1e-3);
+  // A clock offset estimated from a probe round trip is uncertain by half that round trip (NTP's
+  // bound); on a loaded machine that can exceed a control period, so each bound below adds it.
+  const double ul = 0.5 * ls[0]["offset_rtt"].get<double>(), ur = 0.5 * rs[0]["offset_rtt"].get<double>();
+  // Within one control period of the slower controller (+1 ms and the two clock uncertainties).
+  EXPECT_LE(std::abs(tl - tr), 1.0 / 125 + 1e-3 + ul + ur)
+      << "left " << tl - start << " s, right " << tr - start << " s, uncertainties " << ul << ", " << ur;
+  // Each starts at its first tick at or after the common start time.
+  EXPECT_GE(tl, start - 1e-3 - ul);
+  EXPECT_LE(tl, start + 1.0 / 125 + 1e-3 + ul);
+  EXPECT_GE(tr, start - 1e-3 - ur);
+  EXPECT_LE(tr, start + 1.0 / 500 + 1e-3 + ur);
   // Their first setpoints carry the start time in their own clocks.
-  EXPECT_NEAR(ls[0]["first_point_t"].get<double>() - 1000.0, start, 1e-3);
-  EXPECT_NEAR(rs[0]["first_point_t"].get<double>() + 3.5, start, 1e-3);
+  EXPECT_NEAR(ls[0]["first_point_t"].get<double>() - 1000.0, start, 1e-3 + ul);
+  EXPECT_NEAR(rs[0]["first_point_t"].get<double>() + 3.5, start, 1e-3 + ur);
+  // The uncertainties themselves stay well below the 200 ms heartbeat limit.
+  EXPECT_LT(ul, 0.1);
+  EXPECT_LT(ur, 0.1);
 }
 
 TEST_F(ExecutionTest, BusyControllerIsRefusedAndStopDeceleratesWithinTheLimits) {
