@@ -21,6 +21,7 @@ test_pkgs=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liburdfdom-tools ompl-demos
   python3-grpcio python3-numpy python3-matplotlib
+  openssl
 )
 deploy_pkgs=(
   podman buildah runc debootstrap nginx

@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
 
   CLI::App app{"synergosd: the Synergos motion-planning server (gRPC API: docs/api.md)"};
   std::string config_file, listen, robots_dir, models_dir, robot, scene, log_level, port_file, data_dir;
-  bool insecure = false, no_reflection = false;
+  std::string tls_cert, tls_key, tls_client_ca, token_file;
+  bool insecure = false, no_reflection = false, require_client_cert = false;
   int workers = -1, queue_limit = -1, max_message = -1;
   double default_deadline = -1.0, drain = -1.0;
   app.add_option("--config", config_file, "JSON configuration file (docs/server.md); flags override it");
@@ -40,6 +41,12 @@ int main(int argc, char** argv) {
   app.add_option("--drain", drain, "time running calls get at shutdown, s");
   app.add_option("--max-message-bytes", max_message, "largest request or response, bytes");
   app.add_option("--port-file", port_file, "write the bound port to this file once listening");
+  app.add_option("--tls-cert", tls_cert, "PEM server certificate chain: serve TLS (with --tls-key)");
+  app.add_option("--tls-key", tls_key, "PEM private key of --tls-cert");
+  app.add_option("--tls-client-ca", tls_client_ca, "PEM CA bundle that client certificates are verified against");
+  app.add_flag("--require-client-cert", require_client_cert,
+               "mutual TLS: refuse clients without a certificate signed by --tls-client-ca");
+  app.add_option("--token-file", token_file, "require 'authorization: Bearer <token>', the token read from this file");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -53,6 +60,11 @@ int main(int argc, char** argv) {
     if (!log_level.empty()) config.log_level = log_level;
     if (!port_file.empty()) config.port_file = port_file;
     if (insecure) config.insecure = true;
+    if (!tls_cert.empty()) config.tls.cert_file = tls_cert;
+    if (!tls_key.empty()) config.tls.key_file = tls_key;
+    if (!tls_client_ca.empty()) config.tls.client_ca_file = tls_client_ca;
+    if (require_client_cert) config.tls.require_client_cert = true;
+    if (!token_file.empty()) config.bearer_token_file = token_file;
     if (no_reflection) config.reflection = false;
     if (workers >= 0) config.worker_threads = workers;
     if (queue_limit >= 0) config.queue_limit = queue_limit;

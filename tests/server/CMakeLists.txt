@@ -33,3 +33,14 @@ add_test(NAME server_python_client
           --synergosd $<TARGET_FILE:synergosd>
           --proto-dir ${PROJECT_SOURCE_DIR}/proto)
 set_tests_properties(server_python_client PROPERTIES LABELS integration TIMEOUT 180)
+
+# TLS, mutual TLS, the bearer token and the non-loopback rule, over a real socket; certificates made
+# at test time with the openssl command (Debian package openssl, install-deps.sh test group).
+add_executable(security_test security_test.cc)
+target_link_libraries(security_test PRIVATE synergos::proto_api synergos_test_health GTest::gtest GTest::gtest_main)
+target_compile_definitions(security_test PRIVATE
+  SYNERGOSD_PATH="$<TARGET_FILE:synergosd>"
+  SYNERGOS_CLI_PATH="$<TARGET_FILE:synergos>")
+add_dependencies(security_test synergosd synergos)
+add_test(NAME server_security COMMAND security_test)
+set_tests_properties(server_security PROPERTIES LABELS integration TIMEOUT 180)

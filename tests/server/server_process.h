@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -29,13 +30,22 @@ inline std::string MakeTempDir(const std::string& tag) {
   return dir;
 }
 
+/// How a test reaches its server: the listening address and the channel of the readiness check (and
+/// of channel()). The defaults: loopback port 0, plaintext.
+struct ServerOptions {
+  std::string listen = "127.0.0.1:0";
+  std::shared_ptr<grpc::ChannelCredentials> credentials;  ///< null: plaintext
+  std::string tls_server_name;  ///< checked against the server certificate instead of the host
+};
+
 class ServerProcess {
  public:
   /// `extra` flags are appended to the defaults (loopback port 0, the test's models folder).
-  ServerProcess(const std::string& models_dir, const std::vector<std::string>& extra) {
+  ServerProcess(const std::string& models_dir, const std::vector<std::string>& extra,
+                const ServerOptions& options = {}) {
     dir_ = MakeTempDir("synergosd-test");
     const std::string port_file = dir_ + "/port";
-    std::vector<std::string> args = {SYNERGOSD_PATH, "--listen", "127.0.0.1:0", "--port-file", port_file,
+    std::vector<std::string> args = {SYNERGOSD_PATH, "--listen", options.listen, "--port-file", port_file,
                                      "--models-dir", models_dir, "--log-level", "warn"};
     args.insert(args.end(), extra.begin(), extra.end());
     pid_ = ::fork();
@@ -58,7 +68,10 @@ class ServerProcess {
       in >> port_;
       if (port_ == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    channel_ = grpc::CreateChannel(address(), grpc::InsecureChannelCredentials());
+    grpc::ChannelArguments channel_args;
+    if (!options.tls_server_name.empty()) channel_args.SetSslTargetNameOverride(options.tls_server_name);
+    channel_ = grpc::CreateCustomChannel(
+        address(), options.credentials ? options.credentials : grpc::InsecureChannelCredentials(), channel_args);
     auto health = grpc::health::v1::Health::NewStub(channel_);
     for (;;) {
       grpc::ClientContext ctx;
@@ -89,6 +102,7 @@ class ServerProcess {
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   }
 
+  /// The loopback address of the bound port (also for a server listening on every interface).
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   int port() const { return port_; }
   const std::shared_ptr<grpc::Channel>& channel() const { return channel_; }
