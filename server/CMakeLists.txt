@@ -30,6 +30,7 @@ target_link_libraries(synergos_server
   PUBLIC synergos::proto_api synergos::robot synergos::scene synergos::collision synergos::synergy
          synergos::synergy_storage synergos::common gRPC::grpc++ gRPC::grpc++_reflection
   PRIVATE synergos::ik synergos::planning synergos::tasks synergos::demo synergos::mapping synergos::learning
+          synergos::trajectory
           nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES} Threads::Threads)
 
 add_executable(synergosd main.cc)

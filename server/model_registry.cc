@@ -55,6 +55,9 @@ ModelEntryPtr ModelRegistry::Parse(const std::string& name, const std::string& b
                              p.group_name + "' of robot '" + robot_->name() + "'");
   }
   if (entry->model.zero_order) entry->box.emplace(entry->model.zero_order->Box());
+  if (entry->model.synergy_tree) {
+    entry->tree = std::make_shared<const synergy::SynergyTree>(*entry->model.synergy_tree);
+  }
   entry->sha256 = Sha256Hex(bytes);
   entry->bytes = bytes;
   return entry;

@@ -23,6 +23,8 @@ struct ModelEntry {
   std::string name;
   synergy::SynergyModel model;
   std::optional<synergy::SynergyBox> box;  ///< B_k when the model has zero-order synergies
+  /// The synergy tree (Section 4.4.1) when the model has one: what the first-order planners follow.
+  std::shared_ptr<const synergy::SynergyTree> tree;
   std::string sha256;      ///< of the file bytes
   std::uint64_t revision = 1;
   std::string source;      ///< "defaults", "models_dir" or "upload"

@@ -11,10 +11,14 @@
 #include <set>
 #include <thread>
 
+#include "core/collision/collision_checker.h"
 #include "core/common/error.h"
 #include "core/common/log.h"
 #include "core/planning/planner.h"
 #include "core/tasks/task.h"
+#include "core/trajectory/sampling.h"
+#include "core/trajectory/trajectory.h"
+#include "core/trajectory/validate.h"
 #include "server/convert.h"
 #include "server/goals.h"
 #include "server/model_selection.h"
@@ -36,6 +40,8 @@ constexpr double kDefaultAllowedTime = 5.0;
 constexpr int kMaxInstances = 1024;
 constexpr std::size_t kMaxGoalSolutions = 64;
 constexpr double kMinimumRange = 0.01;
+constexpr double kDefaultTrajectoryRate = 125.0;  // Hz: a UR CB3 controller's rate
+constexpr double kMaxTrajectoryRate = 1000.0;
 
 // Called between the phases of a plan (PlanWithProgress reports them).
 using PhaseHook = std::function<void(Phase, int running_instances)>;
@@ -200,9 +206,66 @@ struct PreparedPlan {
   ModelEntryPtr model;  // null: no synergies
   std::vector<RankedModel> choices;
   SceneVersionPtr scene;
+  collision::CollisionWorldPtr world;  // the scene version's, or one under the request's padding
+  std::shared_ptr<collision::AllowedCollisions> allowed;  // null: every contact counts
   std::string empty_goal_reason;  // set: the goal set is empty, the answer is UNREACHABLE
   double prepare_seconds = 0.0;
+  // Time parameterisation of the path (TOTG), when wanted.
+  bool time_parameterise = true;
+  trajectory::TimeParameterizationParams timing;
+  double trajectory_rate_hz = kDefaultTrajectoryRate;
 };
+
+// The collision bodies of one hand: its finger links (moved by the hand group) and its palm.
+std::vector<int> HandBodies(const collision::CollisionWorld& world, const std::string& side) {
+  std::vector<int> bodies = world.BodiesMovedBy(side + "_hand");
+  const std::vector<robot::Link>& links = world.robot().links();
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    if (links[i].name != side + "_palm_link") continue;
+    const int body = world.LinkBody(static_cast<int>(i));
+    if (body >= 0 && std::find(bodies.begin(), bodies.end(), body) == bodies.end()) bodies.push_back(body);
+  }
+  return bodies;
+}
+
+// A task grasps objects: contact between each grasping hand and its object is allowed for the plan
+// (the grasp configurations touch the objects). Objects the scene does not hold are skipped.
+// Returns the pairs allowed, as "hand:object".
+std::vector<std::string> AllowTaskGrasps(const tasks::Task& task, const scene::Scene& scene,
+                                         collision::AllowedCollisions& allowed) {
+  std::vector<std::string> pairs;
+  const collision::CollisionWorld& world = allowed.world();
+  for (const tasks::ConstraintSet* set : {&task.start, &task.goal}) {
+    for (tasks::Hand hand : {tasks::Hand::kLeft, tasks::Hand::kRight}) {
+      const tasks::HandRequirement& req = set->hand(hand);
+      if (req.kind != tasks::HandRequirement::Kind::kGrasp) continue;
+      for (const std::string& name : req.grasps) {
+        const tasks::Grasp* grasp = task.FindGrasp(name);
+        if (grasp == nullptr || !scene.FindObject(grasp->object)) continue;
+        const std::string pair = std::string(tasks::HandName(hand)) + ":" + grasp->object;
+        if (std::find(pairs.begin(), pairs.end(), pair) != pairs.end()) continue;
+        pairs.push_back(pair);
+        for (int body : HandBodies(world, tasks::HandName(hand))) allowed.Allow(world.body(body).name, grasp->object);
+      }
+    }
+  }
+  return pairs;
+}
+
+collision::CollisionParams PaddingFromProto(const v1::Padding& padding, const std::string& field) {
+  collision::CollisionParams p;
+  p.planning_margin = FiniteValue(padding.planning_margin(), field + ".planning_margin");
+  p.validation_margin = FiniteValue(padding.validation_margin(), field + ".validation_margin");
+  if (!(p.planning_margin >= 0.0 && p.planning_margin <= 0.5)) {
+    throw InvalidArgument(field + ".planning_margin", "expected metres in [0, 0.5], got " + std::to_string(p.planning_margin));
+  }
+  if (!(p.validation_margin >= 0.0 && p.validation_margin <= p.planning_margin)) {
+    throw InvalidArgument(field + ".validation_margin", "expected metres in [0, planning_margin = " +
+                                                            std::to_string(p.planning_margin) + "], got " +
+                                                            std::to_string(p.validation_margin));
+  }
+  return p;
+}
 
 PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest& r) {
   const Clock::time_point t0 = Clock::now();
@@ -223,18 +286,36 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
                              std::to_string(r.expected_scene_version()) + ", the current version is " +
                              std::to_string(p.scene->version()));
   }
-  if (r.allowed_collisions_size() > 0) {
-    throw InvalidArgument("allowed_collisions", "the planners of this server check every contact; allowed "
-                                                "contacts are accepted by Evaluation.EvaluatePath only");
-  }
-  if (r.has_padding()) {
-    throw InvalidArgument("padding", "a per-plan padding is not supported by this server version; set the "
-                                     "scene's padding with Scene.SetPadding");
+  // This plan's padding and allowed contacts; the scene version itself is not changed.
+  p.world = r.has_padding() ? p.scene->WorldWithPadding(PaddingFromProto(r.padding(), "padding")) : p.scene->World();
+  auto allowed = [&p]() -> collision::AllowedCollisions& {
+    if (!p.allowed) p.allowed = std::make_shared<collision::AllowedCollisions>(*p.world);
+    return *p.allowed;
+  };
+  for (int i = 0; i < r.allowed_collisions_size(); ++i) {
+    const v1::AllowedCollision& a = r.allowed_collisions(i);
+    const std::string field = "allowed_collisions[" + std::to_string(i) + "]";
+    if (a.a().empty()) throw InvalidArgument(field + ".a", "required: a link or object name");
+    if (a.b().empty()) throw InvalidArgument(field + ".b", "required: a link or object name, or \"*\"");
+    try {
+      allowed().Allow(a.a(), a.b());
+    } catch (const NotFound& e) {
+      throw NotFound(field + ": " + e.what());
+    }
   }
   for (const auto& [name, f] : {std::pair<const char*, double>{"velocity_scaling", r.velocity_scaling()},
                                  std::pair<const char*, double>{"acceleration_scaling", r.acceleration_scaling()}}) {
     if (!(std::isfinite(f) && f >= 0 && f <= 1)) throw InvalidArgument(name, "expected a value in [0, 1] (0: 1)");
   }
+  p.time_parameterise = r.has_time_parameterise() ? r.time_parameterise() : true;
+  if (r.velocity_scaling() > 0) p.timing.velocity_scaling = r.velocity_scaling();
+  if (r.acceleration_scaling() > 0) p.timing.acceleration_scaling = r.acceleration_scaling();
+  if (!(std::isfinite(r.trajectory_rate_hz()) && r.trajectory_rate_hz() >= 0 &&
+        r.trajectory_rate_hz() <= kMaxTrajectoryRate)) {
+    throw InvalidArgument("trajectory_rate_hz", "expected a rate in [0, " + std::to_string(kMaxTrajectoryRate) +
+                                                    "] Hz (0: 125), got " + std::to_string(r.trajectory_rate_hz()));
+  }
+  if (r.trajectory_rate_hz() > 0) p.trajectory_rate_hz = r.trajectory_rate_hz();
   if (!(std::isfinite(r.allowed_time_s()) && r.allowed_time_s() >= 0)) {
     throw InvalidArgument("allowed_time_s", "expected a finite time >= 0 in s (0: the default), got " +
                                                 std::to_string(r.allowed_time_s()));
@@ -319,6 +400,8 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
       task_name = g.task().task();
       if (task_name.empty()) throw InvalidArgument("goal.task.task", "required: a task name");
       const tasks::Task task = LoadNamedTask(state.robots_dir, robot.name(), task_name, "goal.task.task");
+      // The task's grasps touch their objects: each grasping hand may touch its object.
+      AllowTaskGrasps(task, *p.scene->scene(), allowed());
       if (!g.task().parameters().empty()) {
         throw InvalidArgument("goal.task.parameters", "task '" + task_name + "' is sampled over its own parameter "
                                                       "ranges; fixing parameters is not supported by this server version");
@@ -365,17 +448,35 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
                                          p.model->model.provenance.group_name + "', the request plans group '" +
                                          group.name + "'");
     }
-    if (!p.model->box) throw InvalidArgument("model", "model '" + model_name + "' has no zero-order synergies (no B_k)");
   }
-  if (p.model) q.box = std::make_shared<const synergy::SynergyBox>(*p.model->box);
+  if (p.model && p.model->box) q.box = std::make_shared<const synergy::SynergyBox>(*p.model->box);
   // Post-processing: core/planning's shortcutting, keeping the path in B_k when there is a box.
   q.shortcut.enabled = r.has_simplify() ? r.simplify() : true;
   q.shortcut.keep_in_box = q.shortcut.enabled && q.box != nullptr;
   if (planner.empty() || planner == "auto") {
-    q.planner = p.model && p.model->box->dimension() >= 1 ? planning::kZosRrtConnect : planning::kRrtConnect;
-  } else {
+    q.planner = p.model && p.model->box && p.model->box->dimension() >= 1 ? planning::kZosRrtConnect
+                                                                          : planning::kRrtConnect;
+  } else if (planning::IsPlannerId(planner)) {
     q.planner = planner;
+  } else {
+    throw NotFound("planner: unknown planner '" + r.planner() + "'; expected one of " + planning::PlannerIdList() +
+                   " (or \"auto\")");
   }
+  if (p.model && !p.model->box && !planning::NeedsSynergyTree(q.planner)) {
+    throw InvalidArgument("model", "model '" + p.model->name + "' has no zero-order synergies (no B_k)");
+  }
+  if (planning::NeedsSynergyTree(q.planner)) {
+    // The first-order planners follow the model's synergy tree (Section 4.4.1).
+    if (!p.model || !p.model->tree) {
+      throw FailedPrecondition("model: planner '" + q.planner + "' follows a synergy tree and needs a model of group '" +
+                               group.name + "' that has one; " +
+                               (!p.model ? std::string(model_name == "none" ? "model is 'none'"
+                                                                            : "no model of the group is loaded")
+                                         : "model '" + p.model->name + "' has none"));
+    }
+    q.synergy_tree = p.model->tree;
+  }
+  if (p.allowed) q.allowed_collisions = p.allowed;
   if (q.planner == planning::kZosRrtConnect && !p.model) {
     throw FailedPrecondition("model: planner 'zos_rrtconnect' plans in B_k and needs a synergy model of group '" +
                              group.name + "'; " +
@@ -451,6 +552,46 @@ void FillResult(const robot::RobotModel& robot, const PreparedPlan& p, const pla
   }
 }
 
+// The path timed with core/trajectory's time-optimal profile (TOTG) under the group's velocity and
+// acceleration limits times the request's scaling, sampled at the request's rate, and passed through
+// the validation gate (limits, rest at the end, start at the path's start, dense collision re-check
+// at the validation margin with the plan's allowed contacts) before it goes into the response. A
+// refusal of the gate is a defect of the server, not of the request: INTERNAL with the gate's report.
+void TimeParameterise(const robot::RobotModel& robot, const PreparedPlan& p, const std::vector<Eigen::VectorXd>& path,
+                      v1::PlanResult* out) {
+  const Clock::time_point t0 = Clock::now();
+  const std::vector<trajectory::TrajectoryJoint> joints = trajectory::JointsOfGroup(robot, p.request.group);
+  trajectory::Trajectory timed;
+  trajectory::SampledTrajectory sampled;
+  try {
+    timed = trajectory::Parameterize(path, joints, p.timing);
+    sampled = trajectory::Sample(timed, p.trajectory_rate_hz);
+  } catch (const InvalidArgument& e) {
+    // The request's values were checked before planning: what is left is the server's own doing.
+    throw std::runtime_error(std::string("time parameterisation of the planned path failed: ") + e.what());
+  }
+  trajectory::CollisionRecheck recheck;
+  recheck.world = p.world;
+  recheck.full_state = p.request.start_state;
+  recheck.allowed = p.allowed.get();
+  const trajectory::ValidationReport report =
+      trajectory::ValidateTrajectory(sampled, joints, path.front(), {}, &recheck);
+  if (!report.ok()) {
+    throw std::runtime_error("the time-parameterised path failed the validation gate: " + report.Summary());
+  }
+  auto* traj = out->mutable_timed_trajectory();
+  for (const std::string& n : sampled.joint_names) traj->add_joint_names(n);
+  for (const trajectory::TrajectoryPoint& point : sampled.points) {
+    auto* pt = traj->add_points();
+    pt->set_time_from_start_s(point.time);
+    for (Eigen::Index i = 0; i < point.position.size(); ++i) pt->add_positions(point.position[i]);
+    for (Eigen::Index i = 0; i < point.velocity.size(); ++i) pt->add_velocities(point.velocity[i]);
+  }
+  out->set_trajectory_duration_s(timed.duration());
+  out->set_trajectory_rate_hz(p.trajectory_rate_hz);
+  out->mutable_metrics()->set_time_parameterisation_s(Seconds(t0, Clock::now()));
+}
+
 // The whole plan of one call, on a scheduler worker. `hook` (may be empty) hears the phases.
 void RunPlan(ServerState& state, Call& call, const v1::PlanRequest& r, v1::PlanResult* out, const PhaseHook& hook) {
   const Clock::time_point t0 = Clock::now();
@@ -476,7 +617,7 @@ void RunPlan(ServerState& state, Call& call, const v1::PlanRequest& r, v1::PlanR
   const double wanted = r.allowed_time_s() > 0 ? r.allowed_time_s() : kDefaultAllowedTime;
   p.request.allowed_time = std::max(1e-3, std::min(wanted, left));
   if (hook) hook(v1::PlanEvent::Progress::PLANNING, p.request.params.instances);
-  planning::MotionPlanner planner(p.scene->World(), *state.planning_pool);
+  planning::MotionPlanner planner(p.world, *state.planning_pool);
   planning::PlanningResult res;
   try {
     res = planner.Plan(p.request, &call.token);
@@ -491,6 +632,10 @@ void RunPlan(ServerState& state, Call& call, const v1::PlanRequest& r, v1::PlanR
     throw FailedPrecondition(res.message);
   }
   if (res.status == planning::PlanningStatus::kCancelled) call.CheckStop();
+  if (res.status == planning::PlanningStatus::kSolved && p.time_parameterise) {
+    if (hook) hook(v1::PlanEvent::Progress::TIME_PARAMETERISING, 0);
+    TimeParameterise(robot, p, res.path, out);
+  }
   FillResult(robot, p, res, Seconds(t0, Clock::now()), out);
 }
 

@@ -12,6 +12,25 @@ collision::CollisionWorldPtr SceneVersion::World() const {
   return world_;
 }
 
+collision::CollisionWorldPtr SceneVersion::WorldWithPadding(const collision::CollisionParams& padding) const {
+  auto same = [](const collision::CollisionParams& a, const collision::CollisionParams& b) {
+    return a.planning_margin == b.planning_margin && a.validation_margin == b.validation_margin;
+  };
+  if (same(padding, padding_)) return World();
+  std::lock_guard<std::mutex> lock(world_mutex_);
+  for (auto it = padded_.begin(); it != padded_.end(); ++it) {
+    if (same((*it)->params(), padding)) {
+      collision::CollisionWorldPtr world = *it;
+      padded_.erase(it);
+      padded_.push_back(world);
+      return world;
+    }
+  }
+  padded_.push_back(collision::CollisionWorld::Build(robot_, scene_, padding));
+  if (padded_.size() > kPaddedWorlds) padded_.pop_front();
+  return padded_.back();
+}
+
 SceneRegistry::SceneRegistry(robot::RobotModelPtr robot, scene::ScenePtr initial,
                              collision::CollisionParams padding, std::size_t history)
     : robot_(std::move(robot)), history_(history < 1 ? 1 : history) {

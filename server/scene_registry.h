@@ -28,6 +28,12 @@ class SceneVersion {
   /// retried by the next caller).
   /// @throws as CollisionWorld::Build.
   collision::CollisionWorldPtr World() const;
+  /// A collision world of this version's scene under another padding (a Plan request's own
+  /// `padding`), built on first use; the last kPaddedWorlds are kept. The version itself (its
+  /// padding, World()) is unchanged. `padding` equal to padding() gives World().
+  /// @throws as CollisionWorld::Build.
+  collision::CollisionWorldPtr WorldWithPadding(const collision::CollisionParams& padding) const;
+  static constexpr std::size_t kPaddedWorlds = 4;
 
  private:
   robot::RobotModelPtr robot_;
@@ -35,6 +41,7 @@ class SceneVersion {
   collision::CollisionParams padding_;
   mutable std::mutex world_mutex_;
   mutable collision::CollisionWorldPtr world_;
+  mutable std::deque<collision::CollisionWorldPtr> padded_;  // most recent last; guarded by world_mutex_
 };
 
 using SceneVersionPtr = std::shared_ptr<const SceneVersion>;

@@ -1,6 +1,7 @@
 // `synergos plan`: Planning.PlanWithProgress (a live progress line) or Planning.Plan (--unary).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <fstream>
 #include <cstdio>
@@ -38,8 +39,12 @@ struct PlanArgs {
   uint64_t expected_scene_version = 0;
   double velocity_scaling = 0.0;
   double acceleration_scaling = 0.0;
+  std::string padding;
+  bool no_timing = false;
+  double rate_hz = 0.0;
   bool unary = false;
   bool print_path = false;
+  bool print_trajectory = false;
   std::string save;
 };
 
@@ -98,12 +103,23 @@ v1::PlanRequest BuildRequest(Session& s, const PlanArgs& a) {
   if (a.expected_scene_version) req.set_expected_scene_version(a.expected_scene_version);
   if (a.velocity_scaling > 0) req.set_velocity_scaling(a.velocity_scaling);
   if (a.acceleration_scaling > 0) req.set_acceleration_scaling(a.acceleration_scaling);
+  if (!a.padding.empty()) {
+    const std::vector<double> v = ParseNumbers(a.padding, "--padding");
+    if (v.empty() || v.size() > 2) {
+      throw UsageError("--padding: expected PLANNING[,VALIDATION] margins in m, got '" + a.padding + "'");
+    }
+    req.mutable_padding()->set_planning_margin(v[0]);
+    // One value: validation at the smaller of it and the server's default 0.002 m.
+    req.mutable_padding()->set_validation_margin(v.size() == 2 ? v[1] : std::min(v[0], 0.002));
+  }
+  if (a.no_timing) req.set_time_parameterise(false);
+  if (a.rate_hz > 0) req.set_trajectory_rate_hz(a.rate_hz);
   return req;
 }
 
 std::string Metric(double v, int digits = 4) { return v < 0 ? "n/a" : Num(v, digits); }
 
-void PrintResult(const v1::PlanResult& r, bool print_path) {
+void PrintResult(const v1::PlanResult& r, bool print_path, bool print_trajectory) {
   const auto& m = r.metrics();
   Line("status", v1::Status_Code_Name(r.status().code()) + (r.status().reason().empty() ? "" : ": " + r.status().reason()));
   Line("planner", r.planner().empty() ? "-" : r.planner());
@@ -124,6 +140,11 @@ void PrintResult(const v1::PlanResult& r, bool print_path) {
   } else {
     Line("path", "none");
   }
+  const auto& timed = r.timed_trajectory();
+  if (timed.points_size() > 0) {
+    Line("trajectory", std::to_string(timed.points_size()) + " points at " + Num(r.trajectory_rate_hz(), 4) +
+                           " Hz, duration " + Num(r.trajectory_duration_s(), 4) + " s (time-optimal, validated)");
+  }
   Line("planning time", Fixed(m.planning_time_s(), 4) + " s (queries " + Fixed(m.query_selection_time_s(), 4) +
                             ", solve " + Fixed(m.solve_time_s(), 4) + ", simplify " + Fixed(m.simplify_time_s(), 4) +
                             ", TOTG " + Fixed(m.time_parameterisation_s(), 4) + ")");
@@ -140,6 +161,15 @@ void PrintResult(const v1::PlanResult& r, bool print_path) {
     std::cout << "joints: " << Join(names, " ") << "\n";
     for (int i = 0; i < t.points_size(); ++i) {
       std::printf("  %4d  t=%8.4f  %s\n", i, t.points(i).time_from_start_s(), FormatValues(t.points(i).positions(), 5).c_str());
+    }
+  }
+  if (print_trajectory && timed.points_size() > 0) {
+    std::vector<std::string> names(timed.joint_names().begin(), timed.joint_names().end());
+    std::cout << "trajectory joints: " << Join(names, " ") << "\n";
+    for (int i = 0; i < timed.points_size(); ++i) {
+      const auto& pt = timed.points(i);
+      std::printf("  %4d  t=%8.4f  q %s  qd %s\n", i, pt.time_from_start_s(), FormatValues(pt.positions(), 5).c_str(),
+                  FormatValues(pt.velocities(), 4).c_str());
     }
   }
   std::cout << std::flush;
@@ -216,7 +246,7 @@ int Plan(Session& s, const PlanArgs& a) {
     PrintJson(response);
     return code;
   }
-  PrintResult(response.result(), a.print_path);
+  PrintResult(response.result(), a.print_path, a.print_trajectory);
   PrintHeader(s, response.header());
   return code;
 }
@@ -252,8 +282,12 @@ void AddPlanCommand(CLI::App& app, Commands& cmds) {
   p->add_option("--expected-scene-version", a->expected_scene_version, "refuse unless this scene version is current");
   p->add_option("--velocity-scaling", a->velocity_scaling, "time parameterisation velocity scale, (0, 1] (default 1)");
   p->add_option("--acceleration-scaling", a->acceleration_scaling, "time parameterisation acceleration scale, (0, 1] (default 1)");
+  p->add_option("--padding", a->padding, "this plan's padding PLANNING[,VALIDATION] in m (default the scene's; the scene keeps its own)");
+  p->add_flag("--no-timing", a->no_timing, "return the path only, no time-parameterised trajectory");
+  p->add_option("--rate", a->rate_hz, "sampling rate of the timed trajectory, Hz (default 125)");
   p->add_flag("--unary", a->unary, "call Planning.Plan (no progress events) instead of PlanWithProgress");
   p->add_flag("--path", a->print_path, "print every waypoint of the path");
+  p->add_flag("--trajectory", a->print_trajectory, "print every point of the timed trajectory (time, positions, velocities)");
   p->add_option("--save", a->save, "also write the PlanResponse as JSON to this file (input of `evaluate --path`)");
   p->footer(
       "Examples:\n"
@@ -261,7 +295,8 @@ void AddPlanCommand(CLI::App& app, Commands& cmds) {
       "  synergos plan --request clients/examples/demo_plan.json\n"
       "  synergos plan --request demo_plan.json --seed 11 --json > plan.json\n"
       "  synergos plan --group left_arm --goal-pose left_palm_link=0.5,0.3,1.0,0,1,0,0 --model none --planner rrtconnect\n"
-      "Named states (home, ready, ...) are fetched with Robot.GetNamedState; the goal takes the group's values.");
+      "Named states (home, ready, ...) are fetched with Robot.GetNamedState; the goal takes the group's values.\n"
+      "An unknown --planner is refused by the server with the list of planner ids.");
   cmds.On(p, [&s, a] { return Plan(s, *a); });
 }
 

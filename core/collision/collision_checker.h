@@ -25,6 +25,8 @@ class AllowedCollisions {
   bool IsAllowed(int body_a, int body_b) const {
     return matrix_[static_cast<std::size_t>(body_a) * n_ + body_b] != 0;
   }
+  /// The world whose bodies the names were resolved against.
+  const CollisionWorld& world() const { return *world_; }
 
  private:
   const CollisionWorld* world_;

@@ -12,6 +12,7 @@
 #include "core/collision/collision_world.h"
 #include "core/ik/ur5.h"
 #include "core/mapping/arm_points.h"
+#include "core/mapping/human_frame.h"
 #include "core/scene/scene.h"
 
 namespace synergos::mapping {

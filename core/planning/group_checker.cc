@@ -15,8 +15,9 @@ constexpr double kMaxStepM = 0.01;  // prismatic step, as collision::MotionParam
 }  // namespace
 
 GroupChecker::GroupChecker(collision::CollisionWorldPtr world, const std::string& group,
-                           const Eigen::VectorXd& base_state, double resolution_rad)
-    : world_(std::move(world)) {
+                           const Eigen::VectorXd& base_state, double resolution_rad,
+                           const collision::AllowedCollisions* allowed)
+    : world_(std::move(world)), allowed_(allowed) {
   const robot::RobotModel& model = world_->robot();
   group_ = &model.FindGroup(group);
   pairs_ = world_->GroupPairs(group).get();
@@ -65,7 +66,7 @@ const Eigen::VectorXd& GroupChecker::FullState(const Eigen::VectorXd& q) {
 bool GroupChecker::IsValid(const Eigen::VectorXd& q) {
   if (!WithinLimits(q)) return false;
   ++checks_;
-  return !checker_->InCollision(FullState(q), *pairs_, collision::Margin::kPlanning);
+  return !checker_->InCollision(FullState(q), *pairs_, collision::Margin::kPlanning, allowed_);
 }
 
 void GroupChecker::Interpolate(const Eigen::VectorXd& q1, const Eigen::VectorXd& q2, double t,
@@ -96,7 +97,7 @@ bool GroupChecker::CheckMotion(const Eigen::VectorXd& q1, const Eigen::VectorXd&
   if (n <= kChunkStates) {
     full_b_ = FullState(q1);
     const auto r =
-        checker_->CheckMotion(full_b_, FullState(q2), *pairs_, collision::Margin::kPlanning, params);
+        checker_->CheckMotion(full_b_, FullState(q2), *pairs_, collision::Margin::kPlanning, params, allowed_);
     checks_ += r.states_checked;
     return r.valid;
   }
@@ -111,7 +112,7 @@ bool GroupChecker::CheckMotion(const Eigen::VectorXd& q1, const Eigen::VectorXd&
     Interpolate(q1, q2, static_cast<double>(s1) / n, qb_);
     full_b_ = FullState(qa_);
     const auto r =
-        checker_->CheckMotion(full_b_, FullState(qb_), *pairs_, collision::Margin::kPlanning, params);
+        checker_->CheckMotion(full_b_, FullState(qb_), *pairs_, collision::Margin::kPlanning, params, allowed_);
     checks_ += r.states_checked;
     return r.valid;
   };

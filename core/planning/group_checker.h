@@ -24,9 +24,12 @@ class GroupChecker {
   /// group must have been checked (GroupPairs' precondition), e.g. by an AllPairs check of the start.
   /// `resolution_rad` (> 0) is the largest step of a revolute or continuous joint between checked
   /// states of a motion; prismatic joints (the base x, y) step at most 0.01 m.
+  /// `allowed` (may be null; must be resolved against `world` and outlive this checker): contacts
+  /// that do not make a state invalid, e.g. the fingers with a grasped object.
   /// @throws NotFound for an unknown group, InvalidArgument for a bad base state or resolution.
   GroupChecker(collision::CollisionWorldPtr world, const std::string& group,
-               const Eigen::VectorXd& base_state, double resolution_rad);
+               const Eigen::VectorXd& base_state, double resolution_rad,
+               const collision::AllowedCollisions* allowed = nullptr);
   ~GroupChecker();
   GroupChecker(const GroupChecker&) = delete;
   GroupChecker& operator=(const GroupChecker&) = delete;
@@ -72,6 +75,7 @@ class GroupChecker {
   collision::CollisionWorldPtr world_;
   const robot::Group* group_ = nullptr;
   const collision::PairSet* pairs_ = nullptr;
+  const collision::AllowedCollisions* allowed_ = nullptr;
   std::unique_ptr<collision::CollisionChecker> checker_;
   std::vector<bool> continuous_;
   std::vector<bool> prismatic_;

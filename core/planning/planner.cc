@@ -50,17 +50,11 @@ struct InstanceOutcome {
   std::vector<Eigen::VectorXd> plan;  // group configurations, from the planner's start to goal
 };
 
-void ValidateRequest(const robot::RobotModel& model, const robot::Group& group, const PlanningRequest& r) {
+void ValidateRequest(const collision::CollisionWorld& world, const robot::Group& group, const PlanningRequest& r) {
+  const robot::RobotModel& model = world.robot();
   const bool zos = r.planner == kZosRrtConnect;
-  const bool chapter5 = r.planner == kApproach || r.planner == kHandArm;
-  if (!zos && r.planner != kRrtConnect && !IsAnytimePlanner(r.planner) && !IsFirstOrderPlanner(r.planner) &&
-      !chapter5) {
-    std::string known;
-    for (const char* id : {kZosRrtConnect, kRrtConnect, kHdRrtStar, kRrtStar, kVfRrt, kVfRrtOriginal, kFosKpiece,
-                           kFosBkpiece, kApproach, kHandArm}) {
-      known += (known.empty() ? "\"" : ", \"") + std::string(id) + "\"";
-    }
-    throw InvalidArgument("planner", "expected one of " + known + ", got \"" + r.planner + "\"");
+  if (!IsPlannerId(r.planner)) {
+    throw InvalidArgument("planner", "expected one of " + PlannerIdList() + ", got \"" + r.planner + "\"");
   }
   model.CheckState(r.start_state, "start_state");
   if (!(std::isfinite(r.allowed_time) && r.allowed_time > 0)) {
@@ -99,6 +93,9 @@ void ValidateRequest(const robot::RobotModel& model, const robot::Group& group, 
   if (r.shortcut.enabled && r.shortcut.attempts < 1) {
     throw InvalidArgument("shortcut.attempts", "expected >= 1, got " + std::to_string(r.shortcut.attempts));
   }
+  if (r.allowed_collisions && &r.allowed_collisions->world() != &world) {
+    throw InvalidArgument("allowed_collisions", "resolved against another collision world than the planner's");
+  }
   if (r.shortcut.enabled && r.shortcut.keep_in_box && !r.box) {
     throw InvalidArgument("shortcut.keep_in_box", "keeping the path in B_k needs a box");
   }
@@ -114,6 +111,25 @@ std::string DescribeContacts(const std::vector<collision::Contact>& contacts) {
 }
 
 }  // namespace
+
+const std::vector<std::string>& PlannerIds() {
+  static const std::vector<std::string> ids = {kZosRrtConnect, kRrtConnect, kHdRrtStar, kRrtStar,  kVfRrt,
+                                               kVfRrtOriginal, kFosKpiece,  kFosBkpiece, kApproach, kHandArm};
+  return ids;
+}
+
+bool IsPlannerId(const std::string& id) {
+  const std::vector<std::string>& ids = PlannerIds();
+  return std::find(ids.begin(), ids.end(), id) != ids.end();
+}
+
+std::string PlannerIdList() {
+  std::string known;
+  for (const std::string& id : PlannerIds()) known += (known.empty() ? "\"" : ", \"") + id + "\"";
+  return known;
+}
+
+bool NeedsSynergyTree(const std::string& id) { return IsFirstOrderPlanner(id); }
 
 const char* ToString(PlanningStatus status) {
   switch (status) {
@@ -145,7 +161,8 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
   const Clock::time_point t0 = Clock::now();
   const robot::RobotModel& model = world_->robot();
   const robot::Group& group = model.FindGroup(request.group);
-  ValidateRequest(model, group, request);
+  ValidateRequest(*world_, group, request);
+  const collision::AllowedCollisions* allowed = request.allowed_collisions.get();
   const bool zos = request.planner == kZosRrtConnect;
   // Anytime planners (HD-RRT*, RRT*) run to the deadline, budget or cost target; lowest cost wins.
   const bool anytime = IsAnytimePlanner(request.planner);
@@ -175,15 +192,15 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
   // any margin. The group's own pairs are checked at the planning margin by the query procedure.
   {
     collision::CollisionChecker all(world_);
-    if (all.InCollision(request.start_state, *world_->AllPairs(), collision::Margin::kNone)) {
-      const auto contacts = all.Contacts(request.start_state, *world_->AllPairs(), collision::Margin::kNone);
+    if (all.InCollision(request.start_state, *world_->AllPairs(), collision::Margin::kNone, allowed)) {
+      const auto contacts = all.Contacts(request.start_state, *world_->AllPairs(), collision::Margin::kNone, allowed);
       return finish(PlanningStatus::kInvalidStart, "start_state in collision: " + DescribeContacts(contacts));
     }
   }
 
   // ---- query procedure (Section 4.2.2, Fig 4.3) ----
   const Clock::time_point tq = Clock::now();
-  GroupChecker query_checker(world_, request.group, request.start_state, params.motion_resolution_rad);
+  GroupChecker query_checker(world_, request.group, request.start_state, params.motion_resolution_rad, allowed);
   const ConfigurationSet start_set =
       request.start_set.empty() ? ConfigurationSet::Single(model.GetGroupValues(group, request.start_state))
                                 : request.start_set;
@@ -248,7 +265,7 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
       return;
     }
     const Query& query = selection.queries[static_cast<std::size_t>(rep.query)];
-    GroupChecker checker(world_, request.group, request.start_state, params.motion_resolution_rad);
+    GroupChecker checker(world_, request.group, request.start_state, params.motion_resolution_rad, allowed);
     std::shared_ptr<ob::StateSpace> space;
     const GroupValuesMap* map = nullptr;
     if (in_box) {

@@ -21,6 +21,10 @@
 #include "core/synergy/sector_tree.h"
 #include "core/synergy/synergy_tree.h"
 
+namespace synergos::collision {
+class AllowedCollisions;
+}  // namespace synergos::collision
+
 namespace synergos::planning {
 
 /// Planner ids of PlanningRequest::planner.
@@ -36,6 +40,16 @@ inline constexpr const char* kFosBkpiece = "fos_bkpiece";        ///< FOS-BKPIEC
 /// Chapter 5 planners (docs/planning.md, "Chapter 5 planners"), full group space.
 inline constexpr const char* kApproach = "approach";  ///< base + upper body, sector tree (Alg 12)
 inline constexpr const char* kHandArm = "hand_arm";   ///< hand-arm multi-goal (Algorithms 13-14)
+
+/// Every planner id PlanningRequest::planner accepts, in the order above (the one list the server's
+/// errors and help use).
+const std::vector<std::string>& PlannerIds();
+/// True when `id` is one of PlannerIds() (exact, lower case).
+bool IsPlannerId(const std::string& id);
+/// PlannerIds() as text: "\"zos_rrtconnect\", \"rrtconnect\", ...".
+std::string PlannerIdList();
+/// True for the planners that follow PlanningRequest::synergy_tree (first_order.h).
+bool NeedsSynergyTree(const std::string& id);
 
 /// Tunables of a planning job. Every field: default, unit, valid range.
 struct PlanningParams {
@@ -140,6 +154,10 @@ struct PlanningRequest {
   HandArmOptions hand_arm;
   /// Optional shortcutting of the solution (shortcut.h); `keep_in_box` uses `box`.
   ShortcutOptions shortcut;
+  /// Contacts that do not invalidate a state for this request only (the fingers with a grasped
+  /// object): honoured by the start check, the query procedure, every instance and the
+  /// shortcutting. Null: every contact counts. Must be resolved against the planner's world.
+  std::shared_ptr<const collision::AllowedCollisions> allowed_collisions;
 };
 
 enum class PlanningStatus {

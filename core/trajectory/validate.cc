@@ -151,7 +151,7 @@ std::optional<Violation> RecheckCollisions(const SampledTrajectory& tr, const Co
     v.value = 0.0;
     v.limit = c.world->MarginValue(c.margin);
     std::string bodies;
-    for (const collision::Contact& contact : checker.Contacts(state, pairs, c.margin)) {
+    for (const collision::Contact& contact : checker.Contacts(state, pairs, c.margin, c.allowed)) {
       bodies = "'" + contact.body_a + "' and '" + contact.body_b + "'";
       break;
     }
@@ -163,7 +163,7 @@ std::optional<Violation> RecheckCollisions(const SampledTrajectory& tr, const Co
 
   std::size_t checked = 1;
   Eigen::VectorXd from = state_of(c.from_point);
-  if (checker.InCollision(from, pairs, c.margin)) {
+  if (checker.InCollision(from, pairs, c.margin, c.allowed)) {
     if (states_checked != nullptr) *states_checked = checked;
     return report(c.from_point, from);
   }
@@ -178,7 +178,7 @@ std::optional<Violation> RecheckCollisions(const SampledTrajectory& tr, const Co
     // resolution (points this dense lie on those chords to within microradians).
     if (i + 1 < n && step(last, i + 1) <= 1.0) continue;
     const Eigen::VectorXd to = state_of(i);
-    const collision::MotionResult r = checker.CheckMotion(from, to, pairs, c.margin, mp);
+    const collision::MotionResult r = checker.CheckMotion(from, to, pairs, c.margin, mp, c.allowed);
     checked += static_cast<std::size_t>(r.states_checked);
     if (!r.valid) {
       const double f = r.collision_fraction;

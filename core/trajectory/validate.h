@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/collision/collision_checker.h"
 #include "core/collision/collision_world.h"
 #include "core/trajectory/sampling.h"
 #include "core/trajectory/trajectory.h"
@@ -90,6 +91,9 @@ struct CollisionRecheck {
   std::size_t from_point = 0;
   /// Default the validation margin (collision_world.h).
   collision::Margin margin = collision::Margin::kValidation;
+  /// Contacts that do not count (e.g. the fingers with a grasped object, as the plan allowed them);
+  /// null: every contact counts. Resolved against `world`, which it must not outlive.
+  const collision::AllowedCollisions* allowed = nullptr;
 };
 
 /// Checks `trajectory` for the controller whose joints (names, order and limits) are

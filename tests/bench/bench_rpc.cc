@@ -140,14 +140,18 @@ int RunRpcBench(const std::vector<std::string>& args) {
   v1::GetSceneVersionRequest small;
   small.mutable_header()->set_request_id("bench-baseline-0000000000000000000000000000000000000");
   std::printf("baseline request %zu bytes\n", small.ByteSizeLong());
-  std::vector<double> base;
+  std::vector<double> base, base_queue, base_transport;
   for (int i = 0; i < calls + 100; ++i) {
     grpc::ClientContext ctx;
     Deadline(ctx, 5);
     v1::GetSceneVersionResponse out;
     const auto t0 = Clock::now();
     if (!scene->GetSceneVersion(&ctx, small, &out).ok()) return 1;
-    if (i >= 100) base.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (i < 100) continue;
+    base.push_back(t);
+    base_queue.push_back(out.header().queue_time_s());
+    base_transport.push_back(t - out.header().queue_time_s() - out.header().server_time_s());
   }
 
   // The trivial plan. The home elbow value: the first plan's start.
@@ -162,7 +166,10 @@ int RunRpcBench(const std::vector<std::string>& args) {
     elbow = out.result().trajectory().points(0).positions(2);  // left_arm order: pan, lift, elbow, ...
   }
   const v1::PlanRequest trivial = TrivialPlan(elbow);
-  std::vector<double> e2e, overhead;
+  // Where the overhead goes, from the response header: the scheduler hand-off (queue_time_s), the
+  // call's work around the plan (server_time_s - planning_time_s: request conversion, result
+  // filling, logging) and the rest (gRPC in and out, client and server threads waking up).
+  std::vector<double> e2e, overhead, queue, around, transport;
   int failed = 0;
   for (int i = 0; i < plan_calls + 20; ++i) {
     grpc::ClientContext ctx;
@@ -178,6 +185,9 @@ int RunRpcBench(const std::vector<std::string>& args) {
     if (i < 20) continue;
     e2e.push_back(t);
     overhead.push_back(t - out.result().metrics().planning_time_s());
+    queue.push_back(out.header().queue_time_s());
+    around.push_back(out.header().server_time_s() - out.result().metrics().planning_time_s());
+    transport.push_back(t - out.header().queue_time_s() - out.header().server_time_s());
   }
   if (e2e.empty()) {
     std::fprintf(stderr, "rpc: no trivial plan succeeded\n");
@@ -192,6 +202,11 @@ int RunRpcBench(const std::vector<std::string>& args) {
   Metric("rpc.trivial_plan_overhead_p99", Percentile(overhead, 0.99) * 1e6, "us");
   Metric("rpc.overhead_over_baseline_p50", Percentile(overhead, 0.5) / Percentile(base, 0.5), "x");
   Metric("rpc.trivial_plan_failures", failed);
+  Metric("rpc.baseline_queue_p50", Percentile(base_queue, 0.5) * 1e6, "us");
+  Metric("rpc.baseline_transport_p50", Percentile(base_transport, 0.5) * 1e6, "us");
+  Metric("rpc.trivial_plan_queue_p50", Percentile(queue, 0.5) * 1e6, "us");
+  Metric("rpc.trivial_plan_around_core_p50", Percentile(around, 0.5) * 1e6, "us");
+  Metric("rpc.trivial_plan_transport_p50", Percentile(transport, 0.5) * 1e6, "us");
 
   // Throughput of the demonstration plan.
   double one = 0.0;

@@ -386,6 +386,50 @@ TEST_F(CliTest, PlanSolvedOrUnimplemented) {
   }
 }
 
+// The plan's own padding and allowed contacts, the timed trajectory and the planner list.
+TEST_F(CliTest, PlanPaddingAllowedContactsAndTrajectory) {
+  const std::vector<std::string> demo = {"plan", "--group", "arms", "--start", "home", "--goal", "ready",
+                                         "--planner", "rrtconnect", "--model", "none", "--time", "5",
+                                         "--instances", "2", "--seed", "7"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> all = demo;
+    all.insert(all.end(), extra.begin(), extra.end());
+    return Cli(all);
+  };
+  Result r = with({"--trajectory", "--rate", "50", "--velocity-scaling", "0.5"});
+  ASSERT_EQ(r.code, 0) << Describe(r);
+  EXPECT_TRUE(Has(r.out, "trajectory") && Has(r.out, "at 50 Hz, duration")) << Describe(r);
+  EXPECT_TRUE(Has(r.out, "t=  0.0200")) << Describe(r);  // the second point of the 50 Hz samples
+  r = with({"--json", "--no-timing"});
+  ASSERT_EQ(r.code, 0) << Describe(r);
+  const auto j = Json(r);
+  EXPECT_GE(j["result"]["trajectory"]["points"].size(), 2u);
+  EXPECT_FALSE(j["result"].contains("timed_trajectory")) << r.out;  // an unset message is left out
+
+  // 0.3 m of padding for this plan only: the arms at home are closer than that to the body.
+  r = with({"--padding", "0.3"});
+  EXPECT_EQ(r.code, 1) << Describe(r);
+  EXPECT_TRUE(Has(r.out, "UNREACHABLE")) << Describe(r);
+  r = Cli({"scene", "padding", "--json"});
+  ASSERT_EQ(r.code, 0) << Describe(r);
+  EXPECT_TRUE(Has(r.out, "0.01")) << Describe(r);
+  r = with({"--padding", "0.3,0.4"});
+  EXPECT_EQ(r.code, 3) << Describe(r);
+  EXPECT_TRUE(Has(r.err, "padding.validation_margin")) << Describe(r);
+  r = with({"--padding", "a,b,c"});
+  EXPECT_EQ(r.code, 2) << Describe(r);
+
+  r = with({"--allow", "left_palm_link:no_such_object"});
+  EXPECT_EQ(r.code, 3) << Describe(r);
+  EXPECT_TRUE(Has(r.err, "allowed_collisions[0]")) << Describe(r);
+  r = with({"--allow", "left_palm_link:*"});
+  EXPECT_EQ(r.code, 0) << Describe(r);
+
+  r = Cli({"plan", "--group", "arms", "--goal", "ready", "--planner", "warp_drive", "--model", "none"});
+  EXPECT_EQ(r.code, 3) << Describe(r);
+  EXPECT_TRUE(Has(r.err, "fos_bkpiece") && Has(r.err, "rrtconnect")) << Describe(r);
+}
+
 TEST_F(CliTest, YamlRequestFilesWhenSupported) {
   const std::string dir = test::MakeTempDir("synergos-cli-yaml");
   std::ofstream(dir + "/eval.yaml") << "group: left_arm\npath:\n  points:\n"

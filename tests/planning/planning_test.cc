@@ -16,6 +16,7 @@
 #include "core/collision/collision_world.h"
 #include "core/common/error.h"
 #include "core/planning/cancel.h"
+#include "core/planning/group_checker.h"
 #include "core/planning/planner.h"
 #include "core/planning/thread_pool.h"
 #include "core/robot/kinematics.h"
@@ -455,6 +456,64 @@ TEST_F(BlockedLine, CancellationMidPlanStopsTheRace) {
     worst = std::max(worst, inst.stop_latency_seconds);
   }
   std::printf("  worst instance stop latency after cancel: %.3f ms\n", worst * 1e3);
+}
+
+// Allowed contacts of one request: a ball around the right palm at `home` makes the start invalid;
+// allowed to touch anything it plans; the world is unchanged and the next request without them is
+// refused again. The allowed set must come from the planner's world.
+TEST_F(PlanningTest, AllowedContactsAreTheRequestsOwn) {
+  robot::Kinematics kin(model_);
+  auto ball = std::make_shared<scene::Object>();
+  ball->name = "held";
+  ball->pose = Eigen::Isometry3d::Identity();
+  ball->pose.translation() = kin.LinkPose(Home(), model_->FindLink("right_palm_link")).translation();
+  ball->shapes.push_back({scene::Geometry::Sphere(0.06), Eigen::Isometry3d::Identity()});
+  const auto world = collision::CollisionWorld::Build(model_, scene::Scene::Empty()->Apply({scene::SceneChange::Add(ball)}));
+  auto allowed = std::make_shared<collision::AllowedCollisions>(*world);
+  allowed->Allow("held", "*");
+  GroupChecker strict(world, "arms", Home(), 0.02);
+  GroupChecker lenient(world, "arms", Home(), 0.02, allowed.get());
+  EXPECT_FALSE(strict.IsValid(HomeArms()));
+  EXPECT_TRUE(lenient.IsValid(HomeArms()));
+
+  MotionPlanner planner(world, *pool_);
+  PlanningRequest req = HomeToReady(kRrtConnect, nullptr);
+  req.allowed_time = 5.0;
+  req.seed = 5;
+  PlanningResult r = planner.Plan(req);
+  EXPECT_EQ(r.status, PlanningStatus::kInvalidStart);
+  EXPECT_NE(r.message.find("held"), std::string::npos) << r.message;
+  req.allowed_collisions = allowed;
+  r = planner.Plan(req);
+  Print("ball at the palm, allowed", r);
+  EXPECT_EQ(r.status, PlanningStatus::kSolved) << r.message;
+  req.allowed_collisions = nullptr;
+  EXPECT_EQ(planner.Plan(req).status, PlanningStatus::kInvalidStart);
+
+  // Resolved against another world: refused.
+  MotionPlanner elsewhere(World("empty"), *pool_);
+  req.allowed_collisions = allowed;
+  try {
+    elsewhere.Plan(req);
+    ADD_FAILURE() << "expected InvalidArgument";
+  } catch (const InvalidArgument& e) {
+    EXPECT_EQ(e.field(), "allowed_collisions");
+  }
+}
+
+TEST(PlannerIds, OneListForCheckAndErrors) {
+  const std::vector<std::string>& ids = PlannerIds();
+  EXPECT_EQ(ids.size(), 10u);
+  for (const char* id : {kZosRrtConnect, kRrtConnect, kHdRrtStar, kRrtStar, kVfRrt, kVfRrtOriginal, kFosKpiece,
+                         kFosBkpiece, kApproach, kHandArm}) {
+    EXPECT_TRUE(IsPlannerId(id)) << id;
+    EXPECT_NE(PlannerIdList().find(std::string("\"") + id + "\""), std::string::npos) << id;
+  }
+  EXPECT_FALSE(IsPlannerId("prm"));
+  EXPECT_FALSE(IsPlannerId("RRTConnect"));  // exact, lower case
+  EXPECT_TRUE(NeedsSynergyTree(kFosBkpiece));
+  EXPECT_TRUE(NeedsSynergyTree(kVfRrt));
+  EXPECT_FALSE(NeedsSynergyTree(kZosRrtConnect));
 }
 
 TEST_F(PlanningTest, StartInCollisionAndBadRequests) {

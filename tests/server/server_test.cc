@@ -740,14 +740,26 @@ TEST_F(ServerTest, PlanTaskGoalAssembly) {
   const auto code = out.result().status().code();
   EXPECT_TRUE(code == v1::Status::SUCCESS || code == v1::Status::NO_SOLUTION_IN_TIME || code == v1::Status::UNREACHABLE)
       << out.result().status().reason();
-  // The grasped objects stay at their scene poses and the planners take no allowed contacts, so
-  // the grasp configurations may all touch an object: UNREACHABLE with the reason is an answer too.
+  // The task allows each grasping hand to touch its object, but the objects stay at their scene
+  // poses and the sampled start grasps (objects anywhere in their table areas) bring arm links into
+  // the table: UNREACHABLE with the reason is an answer too.
   if (code == v1::Status::SUCCESS) {
     EXPECT_GE(out.result().trajectory().points_size(), 2);
   }
   if (code == v1::Status::UNREACHABLE) {
     EXPECT_FALSE(out.result().status().reason().empty());
   }
+  // With the table allowed for this plan as well, the start and goal sets hold valid queries.
+  auto* table = r.add_allowed_collisions();
+  table->set_a("table");
+  table->set_b("*");
+  ASSERT_TRUE(planning_->Plan(Ctx(30).get(), r, &out).ok());
+  EXPECT_NE(out.result().status().code(), v1::Status::UNREACHABLE) << out.result().status().reason();
+  EXPECT_GE(out.result().metrics().num_valid_queries(), 1);
+  if (out.result().status().code() == v1::Status::SUCCESS) {
+    EXPECT_GE(out.result().timed_trajectory().points_size(), 2);
+  }
+  r.clear_allowed_collisions();
 
   r.mutable_goal()->mutable_task()->set_task("no_such_task");
   ExpectError(planning_->Plan(Ctx().get(), r, &out), grpc::StatusCode::NOT_FOUND, "goal.task.task");
@@ -795,6 +807,25 @@ TEST_F(ServerTest, PlanBadInput) {
        grpc::StatusCode::INVALID_ARGUMENT, "planner_params[warp]"},
       {"synergy planner without model", [](v1::PlanRequest& r) { r.set_planner("zos_rrtconnect"); },
        grpc::StatusCode::FAILED_PRECONDITION, "model"},
+      {"first-order planner without model", [](v1::PlanRequest& r) { r.set_planner("fos_bkpiece"); },
+       grpc::StatusCode::FAILED_PRECONDITION, "synergy tree"},
+      {"unknown allowed body", [](v1::PlanRequest& r) {
+         auto* a = r.add_allowed_collisions();
+         a->set_a("left_palm_link");
+         a->set_b("no_such_body");
+       }, grpc::StatusCode::NOT_FOUND, "allowed_collisions[0]"},
+      {"empty allowed body", [](v1::PlanRequest& r) { r.add_allowed_collisions()->set_b("*"); },
+       grpc::StatusCode::INVALID_ARGUMENT, "allowed_collisions[0].a"},
+      {"padding out of range", [](v1::PlanRequest& r) {
+         r.mutable_padding()->set_planning_margin(0.01);
+         r.mutable_padding()->set_validation_margin(0.02);
+       }, grpc::StatusCode::INVALID_ARGUMENT, "padding.validation_margin"},
+      {"NaN padding", [](v1::PlanRequest& r) { r.mutable_padding()->set_planning_margin(kNaN); },
+       grpc::StatusCode::INVALID_ARGUMENT, "padding.planning_margin"},
+      {"velocity scaling above 1", [](v1::PlanRequest& r) { r.set_velocity_scaling(1.5); },
+       grpc::StatusCode::INVALID_ARGUMENT, "velocity_scaling"},
+      {"negative trajectory rate", [](v1::PlanRequest& r) { r.set_trajectory_rate_hz(-1); },
+       grpc::StatusCode::INVALID_ARGUMENT, "trajectory_rate_hz"},
   };
   for (const Case& c : cases) {
     v1::PlanRequest r = DemoPlan(std::string("bad-") + std::to_string(&c - cases.data()));
@@ -841,6 +872,171 @@ TEST_F(ServerTest, PlanStartInCollisionIsFailedPrecondition) {
   ASSERT_TRUE(scene_->ApplySceneDiff(Ctx().get(), rm, &dr).ok());
   ASSERT_TRUE(planning_->Plan(Ctx().get(), DemoPlan("after-collision"), &out).ok());
   EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS);
+}
+
+// The first-order planners follow the synergy tree of the request's model (the `assembly` model
+// of the models folder has one; its B_k selects the queries, so the goal stays near home); a model
+// without a tree is refused naming it.
+TEST_F(ServerTest, PlanFirstOrderPlannersGetTheModelsSynergyTree) {
+  for (const char* planner : {"fos_bkpiece", "fos_kpiece", "vf_rrt"}) {
+    v1::PlanRequest r = TrivialPlan(std::string("first-order-") + planner);
+    r.set_planner(planner);
+    r.set_model("assembly");
+    r.set_num_instances(2);
+    r.set_allowed_time_s(10);
+    v1::PlanResponse out;
+    const grpc::Status s = planning_->Plan(Ctx(30).get(), r, &out);
+    ASSERT_TRUE(s.ok()) << planner << ": " << s.error_message();
+    EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS) << planner << ": " << out.result().status().reason();
+    EXPECT_EQ(out.result().planner(), planner);
+    EXPECT_EQ(out.result().model(), "assembly");
+    EXPECT_GE(out.result().trajectory().points_size(), 2);
+  }
+  // A left-arm model with zero-order synergies only.
+  synergy::SynergyModel m = synergy::ParseModel(MakeModelFile("no_tree", 0.0), "no_tree");
+  m.synergy_tree.reset();
+  v1::PutModelRequest put;
+  put.set_name("no_tree");
+  put.set_file(synergy::SerializeModel(m));
+  put.set_persist(false);
+  v1::PutModelResponse po;
+  ASSERT_TRUE(synergies_->PutModel(Ctx().get(), put, &po).ok());
+  v1::PlanRequest r = TrivialPlan("first-order-no-tree");
+  r.set_planner("fos_bkpiece");
+  r.set_model("no_tree");
+  v1::PlanResponse out;
+  ExpectError(planning_->Plan(Ctx().get(), r, &out), grpc::StatusCode::FAILED_PRECONDITION, "synergy tree");
+  v1::DeleteModelRequest del;
+  del.set_name("no_tree");
+  v1::DeleteModelResponse dout;
+  ASSERT_TRUE(synergies_->DeleteModel(Ctx().get(), del, &dout).ok());
+}
+
+// Allowed contacts and padding are the plan's own: the scene (its objects, padding and version) is
+// not changed, and the next plan without them sees every contact and the scene's padding again.
+TEST_F(ServerTest, PlanAllowedCollisionsAndPaddingArePerPlan) {
+  v1::ComputeFkRequest fk;
+  fk.add_links("left_flange");
+  v1::ComputeFkResponse fo;
+  ASSERT_TRUE(robot_->ComputeFk(Ctx().get(), fk, &fo).ok());
+  v1::ApplySceneDiffRequest d;
+  auto* obj = d.add_changes()->mutable_add()->mutable_object();
+  obj->set_name("held");
+  *obj->mutable_pose()->mutable_position() = fo.poses(0).pose().position();
+  obj->mutable_pose()->mutable_orientation()->set_w(1);
+  obj->add_shapes()->mutable_geometry()->mutable_sphere()->set_radius(0.08);
+  v1::ApplySceneDiffResponse dr;
+  ASSERT_TRUE(scene_->ApplySceneDiff(Ctx().get(), d, &dr).ok());
+  v1::PlanResponse out;
+  ExpectError(planning_->Plan(Ctx().get(), DemoPlan("held-1"), &out), grpc::StatusCode::FAILED_PRECONDITION,
+              "start_state in collision");
+  // The object touches the left hand and wrist at the start: allowed for this plan, it plans.
+  v1::PlanRequest allowed = DemoPlan("held-2");
+  auto* a = allowed.add_allowed_collisions();
+  a->set_a("held");
+  a->set_b("*");
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), allowed, &out).ok());
+  ASSERT_EQ(out.result().status().code(), v1::Status::SUCCESS) << out.result().status().reason();
+  EXPECT_EQ(out.result().scene_version(), dr.version());
+  EXPECT_GE(out.result().timed_trajectory().points_size(), 2);  // the gate took the allowed contact too
+  // Nothing of it stayed: the same version, and the next plan without it is refused again.
+  v1::GetSceneVersionRequest vr;
+  v1::GetSceneVersionResponse vo;
+  ASSERT_TRUE(scene_->GetSceneVersion(Ctx().get(), vr, &vo).ok());
+  EXPECT_EQ(vo.version(), dr.version());
+  ExpectError(planning_->Plan(Ctx().get(), DemoPlan("held-3"), &out), grpc::StatusCode::FAILED_PRECONDITION,
+              "start_state in collision");
+  v1::ApplySceneDiffRequest rm;
+  rm.add_changes()->mutable_remove()->set_name("held");
+  ASSERT_TRUE(scene_->ApplySceneDiff(Ctx().get(), rm, &dr).ok());
+
+  // A padding of 0.3 m: the arms at `home` are closer than that to the body, so no start candidate
+  // is valid under this plan's padding; the scene's own padding (0.01 m) is unchanged.
+  v1::PlanRequest padded = DemoPlan("padded-1");
+  padded.mutable_padding()->set_planning_margin(0.3);
+  padded.mutable_padding()->set_validation_margin(0.002);
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), padded, &out).ok());
+  EXPECT_EQ(out.result().status().code(), v1::Status::UNREACHABLE) << out.result().status().reason();
+  EXPECT_NE(out.result().status().reason().find("no start candidate"), std::string::npos)
+      << out.result().status().reason();
+  v1::GetSceneRequest gs;
+  v1::GetSceneResponse gso;
+  ASSERT_TRUE(scene_->GetScene(Ctx().get(), gs, &gso).ok());
+  EXPECT_DOUBLE_EQ(gso.padding().planning_margin(), 0.01);
+  EXPECT_EQ(gso.version(), dr.version());
+  // No padding at all for this plan: it plans.
+  padded.mutable_padding()->set_planning_margin(0.0);
+  padded.mutable_padding()->set_validation_margin(0.0);
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), padded, &out).ok());
+  EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS) << out.result().status().reason();
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), DemoPlan("after-padded"), &out).ok());
+  EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS) << out.result().status().reason();
+}
+
+// The timed trajectory: starts at the path's start, ends at rest at its goal, sampled at the rate,
+// within the group's velocity limits times the scaling; slower limits stretch it.
+TEST_F(ServerTest, PlanReturnsTimedTrajectory) {
+  v1::PlanRequest r = DemoPlan("timed-1");
+  r.set_deterministic(true);
+  r.set_seed(42);
+  v1::PlanResponse full, slow, none, coarse;
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), r, &full).ok());
+  ASSERT_EQ(full.result().status().code(), v1::Status::SUCCESS) << full.result().status().reason();
+  const v1::JointTrajectory& path = full.result().trajectory();
+  const v1::JointTrajectory& t = full.result().timed_trajectory();
+  ASSERT_EQ(t.joint_names_size(), 12);
+  for (int j = 0; j < 12; ++j) EXPECT_EQ(t.joint_names(j), path.joint_names(j));
+  ASSERT_GE(t.points_size(), 3);
+  EXPECT_DOUBLE_EQ(full.result().trajectory_rate_hz(), 125.0);
+  const double duration = full.result().trajectory_duration_s();
+  EXPECT_GT(duration, 0.0);
+  EXPECT_DOUBLE_EQ(t.points(t.points_size() - 1).time_from_start_s(), duration);
+  EXPECT_GT(full.result().metrics().time_parameterisation_s(), 0.0);
+  const robot::RobotModel& robot = *Madar();
+  std::vector<double> vmax;
+  for (const std::string& name : t.joint_names()) {
+    vmax.push_back(robot.variables()[static_cast<std::size_t>(robot.FindVariable(name))].limits.max_velocity);
+  }
+  double fastest = 0.0;  // largest |velocity| / limit
+  for (int i = 0; i < t.points_size(); ++i) {
+    const auto& pt = t.points(i);
+    ASSERT_EQ(pt.positions_size(), 12);
+    ASSERT_EQ(pt.velocities_size(), 12);
+    if (i > 0) EXPECT_GT(pt.time_from_start_s(), t.points(i - 1).time_from_start_s());
+    if (i > 0 && i + 1 < t.points_size()) EXPECT_NEAR(pt.time_from_start_s(), i / 125.0, 1e-9);
+    for (int j = 0; j < 12; ++j) fastest = std::max(fastest, std::abs(pt.velocities(j)) / vmax[static_cast<std::size_t>(j)]);
+  }
+  EXPECT_LE(fastest, 1.0 + 1e-6);
+  EXPECT_GT(fastest, 0.3);  // time-optimal: some joint runs near its limit
+  const auto& first = t.points(0);
+  const auto& last = t.points(t.points_size() - 1);
+  for (int j = 0; j < 12; ++j) {
+    EXPECT_NEAR(first.positions(j), path.points(0).positions(j), 1e-9);
+    EXPECT_NEAR(last.positions(j), path.points(path.points_size() - 1).positions(j), 1e-6);
+    EXPECT_NEAR(first.velocities(j), 0.0, 1e-9);
+    EXPECT_NEAR(last.velocities(j), 0.0, 1e-9);
+  }
+
+  // Velocity x 0.5 and acceleration x 0.25 stretch the same path's time by exactly 2.
+  r.set_velocity_scaling(0.5);
+  r.set_acceleration_scaling(0.25);
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), r, &slow).ok());
+  ASSERT_EQ(slow.result().status().code(), v1::Status::SUCCESS);
+  ASSERT_EQ(slow.result().trajectory().SerializeAsString(), path.SerializeAsString());
+  EXPECT_NEAR(slow.result().trajectory_duration_s(), 2.0 * duration, 2e-3 * duration);
+
+  // Another rate; and no timing at all.
+  r.set_trajectory_rate_hz(50);
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), r, &coarse).ok());
+  ASSERT_GE(coarse.result().timed_trajectory().points_size(), 3);
+  EXPECT_NEAR(coarse.result().timed_trajectory().points(1).time_from_start_s(), 0.02, 1e-12);
+  r.set_time_parameterise(false);
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), r, &none).ok());
+  ASSERT_EQ(none.result().status().code(), v1::Status::SUCCESS);
+  EXPECT_EQ(none.result().timed_trajectory().points_size(), 0);
+  EXPECT_EQ(none.result().trajectory_duration_s(), 0.0);
+  EXPECT_EQ(none.result().metrics().time_parameterisation_s(), 0.0);
+  EXPECT_EQ(none.result().trajectory().SerializeAsString(), path.SerializeAsString());
 }
 
 TEST_F(ServerTest, CancelMidPlanFreesThePlanningThreads) {

@@ -600,6 +600,13 @@ TEST_F(GateTest, RejectsACollisionAfterASceneChange) {
   // The remaining path after the ball is free.
   recheck.from_point = at + 150;
   EXPECT_TRUE(ValidateTrajectory(good_, joints_, waypoints_[0], {}, &recheck).ok());
+  // Contact with the ball allowed (as a plan's allowed contacts): the whole path passes.
+  recheck.from_point = 0;
+  collision::AllowedCollisions allowed(*recheck.world);
+  allowed.Allow("ball", "*");
+  recheck.allowed = &allowed;
+  r = ValidateTrajectory(good_, joints_, waypoints_[0], {}, &recheck);
+  EXPECT_TRUE(r.ok()) << r.Summary();
 }
 
 }  // namespace
