@@ -160,12 +160,14 @@ void ValidateConfig(ServerConfig& c) {
                                                           c.bearer_token_file + "', found none");
     }
   }
-  if (!c.tls.enabled() && (!c.tls.key_file.empty() || !c.tls.client_ca_file.empty() || c.tls.require_client_cert)) {
+  if (!c.tls.enabled() &&
+      (!c.tls.key_file.empty() || !c.tls.client_ca_file.empty() || c.tls.require_client_cert)) {
     throw InvalidArgument("tls.cert_file", "TLS settings were given without the server certificate");
   }
-  for (const auto& [field, file] : {std::pair<const char*, const std::string*>{"tls.cert_file", &c.tls.cert_file},
-                                     {"tls.key_file", &c.tls.key_file},
-                                     {"tls.client_ca_file", &c.tls.client_ca_file}}) {
+  for (const auto& [field, file] :
+       {std::pair<const char*, const std::string*>{"tls.cert_file", &c.tls.cert_file},
+        {"tls.key_file", &c.tls.key_file},
+        {"tls.client_ca_file", &c.tls.client_ca_file}}) {
     if (!file->empty() && !std::ifstream(*file).good()) {
       throw InvalidArgument(field, "cannot read the PEM file '" + *file + "'");
     }

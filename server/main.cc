@@ -43,10 +43,12 @@ int main(int argc, char** argv) {
   app.add_option("--port-file", port_file, "write the bound port to this file once listening");
   app.add_option("--tls-cert", tls_cert, "PEM server certificate chain: serve TLS (with --tls-key)");
   app.add_option("--tls-key", tls_key, "PEM private key of --tls-cert");
-  app.add_option("--tls-client-ca", tls_client_ca, "PEM CA bundle that client certificates are verified against");
+  app.add_option("--tls-client-ca", tls_client_ca,
+                 "PEM CA bundle that client certificates are verified against");
   app.add_flag("--require-client-cert", require_client_cert,
                "mutual TLS: refuse clients without a certificate signed by --tls-client-ca");
-  app.add_option("--token-file", token_file, "require 'authorization: Bearer <token>', the token read from this file");
+  app.add_option("--token-file", token_file,
+                 "require 'authorization: Bearer <token>', the token read from this file");
   CLI11_PARSE(app, argc, argv);
 
   try {

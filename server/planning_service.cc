@@ -245,7 +245,8 @@ std::vector<std::string> AllowTaskGrasps(const tasks::Task& task, const scene::S
         const std::string pair = std::string(tasks::HandName(hand)) + ":" + grasp->object;
         if (std::find(pairs.begin(), pairs.end(), pair) != pairs.end()) continue;
         pairs.push_back(pair);
-        for (int body : HandBodies(world, tasks::HandName(hand))) allowed.Allow(world.body(body).name, grasp->object);
+        for (int body : HandBodies(world, tasks::HandName(hand)))
+          allowed.Allow(world.body(body).name, grasp->object);
       }
     }
   }
@@ -257,12 +258,13 @@ collision::CollisionParams PaddingFromProto(const v1::Padding& padding, const st
   p.planning_margin = FiniteValue(padding.planning_margin(), field + ".planning_margin");
   p.validation_margin = FiniteValue(padding.validation_margin(), field + ".validation_margin");
   if (!(p.planning_margin >= 0.0 && p.planning_margin <= 0.5)) {
-    throw InvalidArgument(field + ".planning_margin", "expected metres in [0, 0.5], got " + std::to_string(p.planning_margin));
+    throw InvalidArgument(field + ".planning_margin",
+                          "expected metres in [0, 0.5], got " + std::to_string(p.planning_margin));
   }
   if (!(p.validation_margin >= 0.0 && p.validation_margin <= p.planning_margin)) {
-    throw InvalidArgument(field + ".validation_margin", "expected metres in [0, planning_margin = " +
-                                                            std::to_string(p.planning_margin) + "], got " +
-                                                            std::to_string(p.validation_margin));
+    throw InvalidArgument(field + ".validation_margin",
+                          "expected metres in [0, planning_margin = " + std::to_string(p.planning_margin) +
+                              "], got " + std::to_string(p.validation_margin));
   }
   return p;
 }
@@ -287,7 +289,8 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
                              std::to_string(p.scene->version()));
   }
   // This plan's padding and allowed contacts; the scene version itself is not changed.
-  p.world = r.has_padding() ? p.scene->WorldWithPadding(PaddingFromProto(r.padding(), "padding")) : p.scene->World();
+  p.world = r.has_padding() ? p.scene->WorldWithPadding(PaddingFromProto(r.padding(), "padding"))
+                            : p.scene->World();
   auto allowed = [&p]() -> collision::AllowedCollisions& {
     if (!p.allowed) p.allowed = std::make_shared<collision::AllowedCollisions>(*p.world);
     return *p.allowed;
@@ -312,8 +315,9 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
   if (r.acceleration_scaling() > 0) p.timing.acceleration_scaling = r.acceleration_scaling();
   if (!(std::isfinite(r.trajectory_rate_hz()) && r.trajectory_rate_hz() >= 0 &&
         r.trajectory_rate_hz() <= kMaxTrajectoryRate)) {
-    throw InvalidArgument("trajectory_rate_hz", "expected a rate in [0, " + std::to_string(kMaxTrajectoryRate) +
-                                                    "] Hz (0: 125), got " + std::to_string(r.trajectory_rate_hz()));
+    throw InvalidArgument("trajectory_rate_hz",
+                          "expected a rate in [0, " + std::to_string(kMaxTrajectoryRate) +
+                              "] Hz (0: 125), got " + std::to_string(r.trajectory_rate_hz()));
   }
   if (r.trajectory_rate_hz() > 0) p.trajectory_rate_hz = r.trajectory_rate_hz();
   if (!(std::isfinite(r.allowed_time_s()) && r.allowed_time_s() >= 0)) {
@@ -459,8 +463,8 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
   } else if (planning::IsPlannerId(planner)) {
     q.planner = planner;
   } else {
-    throw NotFound("planner: unknown planner '" + r.planner() + "'; expected one of " + planning::PlannerIdList() +
-                   " (or \"auto\")");
+    throw NotFound("planner: unknown planner '" + r.planner() + "'; expected one of " +
+                   planning::PlannerIdList() + " (or \"auto\")");
   }
   if (p.model && !p.model->box && !planning::NeedsSynergyTree(q.planner)) {
     throw InvalidArgument("model", "model '" + p.model->name + "' has no zero-order synergies (no B_k)");
@@ -468,11 +472,12 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
   if (planning::NeedsSynergyTree(q.planner)) {
     // The first-order planners follow the model's synergy tree (Section 4.4.1).
     if (!p.model || !p.model->tree) {
-      throw FailedPrecondition("model: planner '" + q.planner + "' follows a synergy tree and needs a model of group '" +
-                               group.name + "' that has one; " +
-                               (!p.model ? std::string(model_name == "none" ? "model is 'none'"
-                                                                            : "no model of the group is loaded")
-                                         : "model '" + p.model->name + "' has none"));
+      throw FailedPrecondition(
+          "model: planner '" + q.planner + "' follows a synergy tree and needs a model of group '" +
+          group.name + "' that has one; " +
+          (!p.model
+               ? std::string(model_name == "none" ? "model is 'none'" : "no model of the group is loaded")
+               : "model '" + p.model->name + "' has none"));
     }
     q.synergy_tree = p.model->tree;
   }
@@ -556,9 +561,10 @@ void FillResult(const robot::RobotModel& robot, const PreparedPlan& p, const pla
 // acceleration limits times the request's scaling, sampled at the request's rate, and passed through
 // the validation gate (limits, rest at the end, start at the path's start, dense collision re-check
 // at the validation margin with the plan's allowed contacts) before it goes into the response. A
-// refusal of the gate is a defect of the server, not of the request: INTERNAL with the gate's report.
-void TimeParameterise(const robot::RobotModel& robot, const PreparedPlan& p, const std::vector<Eigen::VectorXd>& path,
-                      v1::PlanResult* out) {
+// refusal of the gate (the dense re-check can find a contact between the states the planner checked,
+// e.g. under a zero padding) is returned: the gate's report, and no timed trajectory.
+std::string TimeParameterise(const robot::RobotModel& robot, const PreparedPlan& p,
+                      const std::vector<Eigen::VectorXd>& path, v1::PlanResult* out) {
   const Clock::time_point t0 = Clock::now();
   const std::vector<trajectory::TrajectoryJoint> joints = trajectory::JointsOfGroup(robot, p.request.group);
   trajectory::Trajectory timed;
@@ -576,9 +582,8 @@ void TimeParameterise(const robot::RobotModel& robot, const PreparedPlan& p, con
   recheck.allowed = p.allowed.get();
   const trajectory::ValidationReport report =
       trajectory::ValidateTrajectory(sampled, joints, path.front(), {}, &recheck);
-  if (!report.ok()) {
-    throw std::runtime_error("the time-parameterised path failed the validation gate: " + report.Summary());
-  }
+  out->mutable_metrics()->set_time_parameterisation_s(Seconds(t0, Clock::now()));
+  if (!report.ok()) return "the time-parameterised path failed the validation gate: " + report.Summary();
   auto* traj = out->mutable_timed_trajectory();
   for (const std::string& n : sampled.joint_names) traj->add_joint_names(n);
   for (const trajectory::TrajectoryPoint& point : sampled.points) {
@@ -589,7 +594,7 @@ void TimeParameterise(const robot::RobotModel& robot, const PreparedPlan& p, con
   }
   out->set_trajectory_duration_s(timed.duration());
   out->set_trajectory_rate_hz(p.trajectory_rate_hz);
-  out->mutable_metrics()->set_time_parameterisation_s(Seconds(t0, Clock::now()));
+  return {};
 }
 
 // The whole plan of one call, on a scheduler worker. `hook` (may be empty) hears the phases.
@@ -632,11 +637,16 @@ void RunPlan(ServerState& state, Call& call, const v1::PlanRequest& r, v1::PlanR
     throw FailedPrecondition(res.message);
   }
   if (res.status == planning::PlanningStatus::kCancelled) call.CheckStop();
+  std::string refused;
   if (res.status == planning::PlanningStatus::kSolved && p.time_parameterise) {
     if (hook) hook(v1::PlanEvent::Progress::TIME_PARAMETERISING, 0);
-    TimeParameterise(robot, p, res.path, out);
+    refused = TimeParameterise(robot, p, res.path, out);
   }
   FillResult(robot, p, res, Seconds(t0, Clock::now()), out);
+  if (!refused.empty()) {
+    out->mutable_status()->set_code(v1::Status::INVALID_PATH);
+    out->mutable_status()->set_reason(refused);
+  }
 }
 
 // ------------------------------------------------------------------- PlanWithProgress

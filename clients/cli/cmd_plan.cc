@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cctype>
-#include <fstream>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 
 #include "cli/commands.h"
@@ -143,7 +143,8 @@ void PrintResult(const v1::PlanResult& r, bool print_path, bool print_trajectory
   const auto& timed = r.timed_trajectory();
   if (timed.points_size() > 0) {
     Line("trajectory", std::to_string(timed.points_size()) + " points at " + Num(r.trajectory_rate_hz(), 4) +
-                           " Hz, duration " + Num(r.trajectory_duration_s(), 4) + " s (time-optimal, validated)");
+                           " Hz, duration " + Num(r.trajectory_duration_s(), 4) +
+                           " s (time-optimal, validated)");
   }
   Line("planning time", Fixed(m.planning_time_s(), 4) + " s (queries " + Fixed(m.query_selection_time_s(), 4) +
                             ", solve " + Fixed(m.solve_time_s(), 4) + ", simplify " + Fixed(m.simplify_time_s(), 4) +
@@ -168,8 +169,8 @@ void PrintResult(const v1::PlanResult& r, bool print_path, bool print_trajectory
     std::cout << "trajectory joints: " << Join(names, " ") << "\n";
     for (int i = 0; i < timed.points_size(); ++i) {
       const auto& pt = timed.points(i);
-      std::printf("  %4d  t=%8.4f  q %s  qd %s\n", i, pt.time_from_start_s(), FormatValues(pt.positions(), 5).c_str(),
-                  FormatValues(pt.velocities(), 4).c_str());
+      std::printf("  %4d  t=%8.4f  q %s  qd %s\n", i, pt.time_from_start_s(),
+                  FormatValues(pt.positions(), 5).c_str(), FormatValues(pt.velocities(), 4).c_str());
     }
   }
   std::cout << std::flush;
@@ -282,20 +283,26 @@ void AddPlanCommand(CLI::App& app, Commands& cmds) {
   p->add_option("--expected-scene-version", a->expected_scene_version, "refuse unless this scene version is current");
   p->add_option("--velocity-scaling", a->velocity_scaling, "time parameterisation velocity scale, (0, 1] (default 1)");
   p->add_option("--acceleration-scaling", a->acceleration_scaling, "time parameterisation acceleration scale, (0, 1] (default 1)");
-  p->add_option("--padding", a->padding, "this plan's padding PLANNING[,VALIDATION] in m (default the scene's; the scene keeps its own)");
+  p->add_option(
+      "--padding", a->padding,
+      "this plan's padding PLANNING[,VALIDATION] in m (default the scene's; the scene keeps its own)");
   p->add_flag("--no-timing", a->no_timing, "return the path only, no time-parameterised trajectory");
   p->add_option("--rate", a->rate_hz, "sampling rate of the timed trajectory, Hz (default 125)");
   p->add_flag("--unary", a->unary, "call Planning.Plan (no progress events) instead of PlanWithProgress");
   p->add_flag("--path", a->print_path, "print every waypoint of the path");
-  p->add_flag("--trajectory", a->print_trajectory, "print every point of the timed trajectory (time, positions, velocities)");
+  p->add_flag("--trajectory", a->print_trajectory,
+              "print every point of the timed trajectory (time, positions, velocities)");
   p->add_option("--save", a->save, "also write the PlanResponse as JSON to this file (input of `evaluate --path`)");
   p->footer(
       "Examples:\n"
-      "  synergos plan --group arms --start home --goal ready --planner zos_rrtconnect --model auto --time 1 --instances 4 --seed 7\n"
+      "  synergos plan --group arms --start home --goal ready --planner zos_rrtconnect --model auto --time 1 "
+      "--instances 4 --seed 7\n"
       "  synergos plan --request clients/examples/demo_plan.json\n"
       "  synergos plan --request demo_plan.json --seed 11 --json > plan.json\n"
-      "  synergos plan --group left_arm --goal-pose left_palm_link=0.5,0.3,1.0,0,1,0,0 --model none --planner rrtconnect\n"
-      "Named states (home, ready, ...) are fetched with Robot.GetNamedState; the goal takes the group's values.\n"
+      "  synergos plan --group left_arm --goal-pose left_palm_link=0.5,0.3,1.0,0,1,0,0 --model none "
+      "--planner rrtconnect\n"
+      "Named states (home, ready, ...) are fetched with Robot.GetNamedState; the goal takes the group's "
+      "values.\n"
       "An unknown --planner is refused by the server with the list of planner ids.");
   cmds.On(p, [&s, a] { return Plan(s, *a); });
 }

@@ -96,8 +96,8 @@ bool GroupChecker::CheckMotion(const Eigen::VectorXd& q1, const Eigen::VectorXd&
   params.max_step_m = kMaxStepM;
   if (n <= kChunkStates) {
     full_b_ = FullState(q1);
-    const auto r =
-        checker_->CheckMotion(full_b_, FullState(q2), *pairs_, collision::Margin::kPlanning, params, allowed_);
+    const auto r = checker_->CheckMotion(full_b_, FullState(q2), *pairs_, collision::Margin::kPlanning,
+                                         params, allowed_);
     checks_ += r.states_checked;
     return r.valid;
   }
@@ -111,8 +111,8 @@ bool GroupChecker::CheckMotion(const Eigen::VectorXd& q1, const Eigen::VectorXd&
     Interpolate(q1, q2, static_cast<double>(s0) / n, qa_);
     Interpolate(q1, q2, static_cast<double>(s1) / n, qb_);
     full_b_ = FullState(qa_);
-    const auto r =
-        checker_->CheckMotion(full_b_, FullState(qb_), *pairs_, collision::Margin::kPlanning, params, allowed_);
+    const auto r = checker_->CheckMotion(full_b_, FullState(qb_), *pairs_, collision::Margin::kPlanning,
+                                         params, allowed_);
     checks_ += r.states_checked;
     return r.valid;
   };

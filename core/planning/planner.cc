@@ -50,7 +50,8 @@ struct InstanceOutcome {
   std::vector<Eigen::VectorXd> plan;  // group configurations, from the planner's start to goal
 };
 
-void ValidateRequest(const collision::CollisionWorld& world, const robot::Group& group, const PlanningRequest& r) {
+void ValidateRequest(const collision::CollisionWorld& world, const robot::Group& group,
+                     const PlanningRequest& r) {
   const robot::RobotModel& model = world.robot();
   const bool zos = r.planner == kZosRrtConnect;
   if (!IsPlannerId(r.planner)) {
@@ -94,7 +95,8 @@ void ValidateRequest(const collision::CollisionWorld& world, const robot::Group&
     throw InvalidArgument("shortcut.attempts", "expected >= 1, got " + std::to_string(r.shortcut.attempts));
   }
   if (r.allowed_collisions && &r.allowed_collisions->world() != &world) {
-    throw InvalidArgument("allowed_collisions", "resolved against another collision world than the planner's");
+    throw InvalidArgument("allowed_collisions",
+                          "resolved against another collision world than the planner's");
   }
   if (r.shortcut.enabled && r.shortcut.keep_in_box && !r.box) {
     throw InvalidArgument("shortcut.keep_in_box", "keeping the path in B_k needs a box");
@@ -113,7 +115,7 @@ std::string DescribeContacts(const std::vector<collision::Contact>& contacts) {
 }  // namespace
 
 const std::vector<std::string>& PlannerIds() {
-  static const std::vector<std::string> ids = {kZosRrtConnect, kRrtConnect, kHdRrtStar, kRrtStar,  kVfRrt,
+  static const std::vector<std::string> ids = {kZosRrtConnect, kRrtConnect, kHdRrtStar,  kRrtStar,  kVfRrt,
                                                kVfRrtOriginal, kFosKpiece,  kFosBkpiece, kApproach, kHandArm};
   return ids;
 }
@@ -129,7 +131,9 @@ std::string PlannerIdList() {
   return known;
 }
 
-bool NeedsSynergyTree(const std::string& id) { return IsFirstOrderPlanner(id); }
+bool NeedsSynergyTree(const std::string& id) {
+  return IsFirstOrderPlanner(id);
+}
 
 const char* ToString(PlanningStatus status) {
   switch (status) {
@@ -193,14 +197,16 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
   {
     collision::CollisionChecker all(world_);
     if (all.InCollision(request.start_state, *world_->AllPairs(), collision::Margin::kNone, allowed)) {
-      const auto contacts = all.Contacts(request.start_state, *world_->AllPairs(), collision::Margin::kNone, allowed);
+      const auto contacts =
+          all.Contacts(request.start_state, *world_->AllPairs(), collision::Margin::kNone, allowed);
       return finish(PlanningStatus::kInvalidStart, "start_state in collision: " + DescribeContacts(contacts));
     }
   }
 
   // ---- query procedure (Section 4.2.2, Fig 4.3) ----
   const Clock::time_point tq = Clock::now();
-  GroupChecker query_checker(world_, request.group, request.start_state, params.motion_resolution_rad, allowed);
+  GroupChecker query_checker(world_, request.group, request.start_state, params.motion_resolution_rad,
+                             allowed);
   const ConfigurationSet start_set =
       request.start_set.empty() ? ConfigurationSet::Single(model.GetGroupValues(group, request.start_state))
                                 : request.start_set;

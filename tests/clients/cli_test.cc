@@ -388,9 +388,9 @@ TEST_F(CliTest, PlanSolvedOrUnimplemented) {
 
 // The plan's own padding and allowed contacts, the timed trajectory and the planner list.
 TEST_F(CliTest, PlanPaddingAllowedContactsAndTrajectory) {
-  const std::vector<std::string> demo = {"plan", "--group", "arms", "--start", "home", "--goal", "ready",
-                                         "--planner", "rrtconnect", "--model", "none", "--time", "5",
-                                         "--instances", "2", "--seed", "7"};
+  const std::vector<std::string> demo = {"plan",  "--group",     "arms",       "--start", "home", "--goal",
+                                         "ready", "--planner",   "rrtconnect", "--model", "none", "--time",
+                                         "5",     "--instances", "2",          "--seed",  "7"};
   auto with = [&](std::vector<std::string> extra) {
     std::vector<std::string> all = demo;
     all.insert(all.end(), extra.begin(), extra.end());

@@ -468,7 +468,8 @@ TEST_F(PlanningTest, AllowedContactsAreTheRequestsOwn) {
   ball->pose = Eigen::Isometry3d::Identity();
   ball->pose.translation() = kin.LinkPose(Home(), model_->FindLink("right_palm_link")).translation();
   ball->shapes.push_back({scene::Geometry::Sphere(0.06), Eigen::Isometry3d::Identity()});
-  const auto world = collision::CollisionWorld::Build(model_, scene::Scene::Empty()->Apply({scene::SceneChange::Add(ball)}));
+  const auto world =
+      collision::CollisionWorld::Build(model_, scene::Scene::Empty()->Apply({scene::SceneChange::Add(ball)}));
   auto allowed = std::make_shared<collision::AllowedCollisions>(*world);
   allowed->Allow("held", "*");
   GroupChecker strict(world, "arms", Home(), 0.02);
@@ -504,8 +505,8 @@ TEST_F(PlanningTest, AllowedContactsAreTheRequestsOwn) {
 TEST(PlannerIds, OneListForCheckAndErrors) {
   const std::vector<std::string>& ids = PlannerIds();
   EXPECT_EQ(ids.size(), 10u);
-  for (const char* id : {kZosRrtConnect, kRrtConnect, kHdRrtStar, kRrtStar, kVfRrt, kVfRrtOriginal, kFosKpiece,
-                         kFosBkpiece, kApproach, kHandArm}) {
+  for (const char* id : {kZosRrtConnect, kRrtConnect, kHdRrtStar, kRrtStar, kVfRrt, kVfRrtOriginal,
+                         kFosKpiece, kFosBkpiece, kApproach, kHandArm}) {
     EXPECT_TRUE(IsPlannerId(id)) << id;
     EXPECT_NE(PlannerIdList().find(std::string("\"") + id + "\""), std::string::npos) << id;
   }

@@ -115,7 +115,9 @@ grpc::Status Call(const std::string& address, const std::shared_ptr<grpc::Channe
   v1::GetSceneVersionRequest r;
   v1::GetSceneVersionResponse out;
   const grpc::Status s = stub->GetSceneVersion(&ctx, r, &out);
-  if (s.ok()) EXPECT_GE(out.version(), 1u);
+  if (s.ok()) {
+    EXPECT_GE(out.version(), 1u);
+  }
   return s;
 }
 
@@ -247,7 +249,7 @@ TEST_F(SecurityTest, MutualTls) {
 }
 
 TEST_F(SecurityTest, NonLoopbackNeedsTlsOrInsecure) {
-  for (const std::string& address : {"0.0.0.0:0", "[::]:0", "192.0.2.1:50051"}) {
+  for (const char* address : {"0.0.0.0:0", "[::]:0", "192.0.2.1:50051"}) {
     const Outcome r = RunProgram({SYNERGOSD_PATH, "--listen", address, "--models-dir", *dir_}, *dir_);
     EXPECT_EQ(r.code, 2) << address << "\n" << r.Describe();
     EXPECT_TRUE(Has(r.err, "listen")) << r.Describe();

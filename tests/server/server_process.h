@@ -46,7 +46,7 @@ class ServerProcess {
     dir_ = MakeTempDir("synergosd-test");
     const std::string port_file = dir_ + "/port";
     std::vector<std::string> args = {SYNERGOSD_PATH, "--listen", options.listen, "--port-file", port_file,
-                                     "--models-dir", models_dir, "--log-level", "warn"};
+                                     "--models-dir", models_dir, "--log-level",  "warn"};
     args.insert(args.end(), extra.begin(), extra.end());
     pid_ = ::fork();
     if (pid_ == 0) {
@@ -71,7 +71,8 @@ class ServerProcess {
     grpc::ChannelArguments channel_args;
     if (!options.tls_server_name.empty()) channel_args.SetSslTargetNameOverride(options.tls_server_name);
     channel_ = grpc::CreateCustomChannel(
-        address(), options.credentials ? options.credentials : grpc::InsecureChannelCredentials(), channel_args);
+        address(), options.credentials ? options.credentials : grpc::InsecureChannelCredentials(),
+        channel_args);
     auto health = grpc::health::v1::Health::NewStub(channel_);
     for (;;) {
       grpc::ClientContext ctx;

@@ -775,16 +775,23 @@ TEST_F(ServerTest, PlanBadInput) {
   const std::vector<Case> cases = {
       {"NaN start", [](v1::PlanRequest& r) { *r.mutable_start_state() = Named("left_elbow_joint", kNaN); },
        grpc::StatusCode::INVALID_ARGUMENT, "start_state.positions[0]"},
-      {"wrong size", [](v1::PlanRequest& r) { for (int i = 0; i < 5; ++i) r.mutable_start_state()->add_positions(0); },
+      {"wrong size",
+       [](v1::PlanRequest& r) {
+         for (int i = 0; i < 5; ++i) r.mutable_start_state()->add_positions(0);
+       },
        grpc::StatusCode::INVALID_ARGUMENT, "start_state"},
       {"unknown joint", [](v1::PlanRequest& r) { *r.mutable_start_state() = Named("left_elbw_joint", 0.0); },
        grpc::StatusCode::NOT_FOUND, "start_state.names[0]"},
-      {"out-of-limit start", [](v1::PlanRequest& r) { *r.mutable_start_state() = Named("left_elbow_joint", 9.0); },
+      {"out-of-limit start",
+       [](v1::PlanRequest& r) { *r.mutable_start_state() = Named("left_elbow_joint", 9.0); },
        grpc::StatusCode::INVALID_ARGUMENT, "left_elbow_joint"},
-      {"unknown group", [](v1::PlanRequest& r) { r.set_group("armz"); }, grpc::StatusCode::NOT_FOUND, "group"},
+      {"unknown group", [](v1::PlanRequest& r) { r.set_group("armz"); }, grpc::StatusCode::NOT_FOUND,
+       "group"},
       {"no group", [](v1::PlanRequest& r) { r.clear_group(); }, grpc::StatusCode::INVALID_ARGUMENT, "group"},
-      {"unknown model", [](v1::PlanRequest& r) { r.set_model("no_such_model"); }, grpc::StatusCode::NOT_FOUND, "model"},
-      {"unknown planner", [](v1::PlanRequest& r) { r.set_planner("warp_drive"); }, grpc::StatusCode::NOT_FOUND, "planner"},
+      {"unknown model", [](v1::PlanRequest& r) { r.set_model("no_such_model"); }, grpc::StatusCode::NOT_FOUND,
+       "model"},
+      {"unknown planner", [](v1::PlanRequest& r) { r.set_planner("warp_drive"); },
+       grpc::StatusCode::NOT_FOUND, "planner"},
       {"unknown named goal", [](v1::PlanRequest& r) { r.mutable_goal()->set_named_state("nowhere"); },
        grpc::StatusCode::NOT_FOUND, "goal.named_state"},
       {"no goal", [](v1::PlanRequest& r) { r.clear_goal(); }, grpc::StatusCode::INVALID_ARGUMENT, "goal"},
@@ -792,15 +799,20 @@ TEST_F(ServerTest, PlanBadInput) {
        grpc::StatusCode::INVALID_ARGUMENT, "goal.queries.goal_set"},
       {"empty pose goals", [](v1::PlanRequest& r) { r.mutable_goal()->mutable_pose(); },
        grpc::StatusCode::INVALID_ARGUMENT, "goal.pose.goals"},
-      {"NaN goal", [](v1::PlanRequest& r) { *r.mutable_goal()->mutable_joint_state() = Named("right_elbow_joint", kNaN); },
+      {"NaN goal",
+       [](v1::PlanRequest& r) {
+         *r.mutable_goal()->mutable_joint_state() = Named("right_elbow_joint", kNaN);
+       },
        grpc::StatusCode::INVALID_ARGUMENT, "goal.joint_state"},
-      {"zero quaternion", [](v1::PlanRequest& r) {
+      {"zero quaternion",
+       [](v1::PlanRequest& r) {
          auto* g = r.mutable_goal()->mutable_pose()->add_goals();
          g->set_link("left_flange");
          g->mutable_pose()->mutable_orientation();
-       }, grpc::StatusCode::INVALID_ARGUMENT, "goal.pose.goals[0].pose"},
-      {"negative instances", [](v1::PlanRequest& r) { r.set_num_instances(-1); }, grpc::StatusCode::INVALID_ARGUMENT,
-       "num_instances"},
+       },
+       grpc::StatusCode::INVALID_ARGUMENT, "goal.pose.goals[0].pose"},
+      {"negative instances", [](v1::PlanRequest& r) { r.set_num_instances(-1); },
+       grpc::StatusCode::INVALID_ARGUMENT, "num_instances"},
       {"NaN time", [](v1::PlanRequest& r) { r.set_allowed_time_s(kNaN); }, grpc::StatusCode::INVALID_ARGUMENT,
        "allowed_time_s"},
       {"unknown planner parameter", [](v1::PlanRequest& r) { (*r.mutable_planner_params())["warp"] = "1"; },
@@ -809,17 +821,21 @@ TEST_F(ServerTest, PlanBadInput) {
        grpc::StatusCode::FAILED_PRECONDITION, "model"},
       {"first-order planner without model", [](v1::PlanRequest& r) { r.set_planner("fos_bkpiece"); },
        grpc::StatusCode::FAILED_PRECONDITION, "synergy tree"},
-      {"unknown allowed body", [](v1::PlanRequest& r) {
+      {"unknown allowed body",
+       [](v1::PlanRequest& r) {
          auto* a = r.add_allowed_collisions();
          a->set_a("left_palm_link");
          a->set_b("no_such_body");
-       }, grpc::StatusCode::NOT_FOUND, "allowed_collisions[0]"},
+       },
+       grpc::StatusCode::NOT_FOUND, "allowed_collisions[0]"},
       {"empty allowed body", [](v1::PlanRequest& r) { r.add_allowed_collisions()->set_b("*"); },
        grpc::StatusCode::INVALID_ARGUMENT, "allowed_collisions[0].a"},
-      {"padding out of range", [](v1::PlanRequest& r) {
+      {"padding out of range",
+       [](v1::PlanRequest& r) {
          r.mutable_padding()->set_planning_margin(0.01);
          r.mutable_padding()->set_validation_margin(0.02);
-       }, grpc::StatusCode::INVALID_ARGUMENT, "padding.validation_margin"},
+       },
+       grpc::StatusCode::INVALID_ARGUMENT, "padding.validation_margin"},
       {"NaN padding", [](v1::PlanRequest& r) { r.mutable_padding()->set_planning_margin(kNaN); },
        grpc::StatusCode::INVALID_ARGUMENT, "padding.planning_margin"},
       {"velocity scaling above 1", [](v1::PlanRequest& r) { r.set_velocity_scaling(1.5); },
@@ -846,7 +862,8 @@ TEST_F(ServerTest, PlanBadInput) {
   ASSERT_TRUE(planning_->Plan(&no_deadline, TrivialPlan("no-deadline"), &out).ok());
   EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS) << out.result().status().reason();
   // Still answering a valid plan.
-  ASSERT_TRUE(planning_->Plan(Ctx().get(), DemoPlan("after-bad"), &out).ok());
+  const grpc::Status after = planning_->Plan(Ctx().get(), DemoPlan("after-bad"), &out);
+  ASSERT_TRUE(after.ok()) << after.error_message();
   EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS);
 }
 
@@ -887,7 +904,8 @@ TEST_F(ServerTest, PlanFirstOrderPlannersGetTheModelsSynergyTree) {
     v1::PlanResponse out;
     const grpc::Status s = planning_->Plan(Ctx(30).get(), r, &out);
     ASSERT_TRUE(s.ok()) << planner << ": " << s.error_message();
-    EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS) << planner << ": " << out.result().status().reason();
+    EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS)
+        << planner << ": " << out.result().status().reason();
     EXPECT_EQ(out.result().planner(), planner);
     EXPECT_EQ(out.result().model(), "assembly");
     EXPECT_GE(out.result().trajectory().points_size(), 2);
@@ -964,9 +982,9 @@ TEST_F(ServerTest, PlanAllowedCollisionsAndPaddingArePerPlan) {
   ASSERT_TRUE(scene_->GetScene(Ctx().get(), gs, &gso).ok());
   EXPECT_DOUBLE_EQ(gso.padding().planning_margin(), 0.01);
   EXPECT_EQ(gso.version(), dr.version());
-  // No padding at all for this plan: it plans.
-  padded.mutable_padding()->set_planning_margin(0.0);
-  padded.mutable_padding()->set_validation_margin(0.0);
+  // A smaller padding than the scene's for this plan: it plans.
+  padded.mutable_padding()->set_planning_margin(0.005);
+  padded.mutable_padding()->set_validation_margin(0.001);
   ASSERT_TRUE(planning_->Plan(Ctx().get(), padded, &out).ok());
   EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS) << out.result().status().reason();
   ASSERT_TRUE(planning_->Plan(Ctx().get(), DemoPlan("after-padded"), &out).ok());
@@ -1002,9 +1020,14 @@ TEST_F(ServerTest, PlanReturnsTimedTrajectory) {
     const auto& pt = t.points(i);
     ASSERT_EQ(pt.positions_size(), 12);
     ASSERT_EQ(pt.velocities_size(), 12);
-    if (i > 0) EXPECT_GT(pt.time_from_start_s(), t.points(i - 1).time_from_start_s());
-    if (i > 0 && i + 1 < t.points_size()) EXPECT_NEAR(pt.time_from_start_s(), i / 125.0, 1e-9);
-    for (int j = 0; j < 12; ++j) fastest = std::max(fastest, std::abs(pt.velocities(j)) / vmax[static_cast<std::size_t>(j)]);
+    if (i > 0) {
+      EXPECT_GT(pt.time_from_start_s(), t.points(i - 1).time_from_start_s());
+    }
+    if (i > 0 && i + 1 < t.points_size()) {
+      EXPECT_NEAR(pt.time_from_start_s(), i / 125.0, 1e-9);
+    }
+    for (int j = 0; j < 12; ++j)
+      fastest = std::max(fastest, std::abs(pt.velocities(j)) / vmax[static_cast<std::size_t>(j)]);
   }
   EXPECT_LE(fastest, 1.0 + 1e-6);
   EXPECT_GT(fastest, 0.3);  // time-optimal: some joint runs near its limit
