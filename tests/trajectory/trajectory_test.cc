@@ -840,6 +840,13 @@ TEST_F(GateTest, RejectsACollisionAfterASceneChange) {
   EXPECT_TRUE(rem.ok());
   EXPECT_EQ(rem.collision_states_checked, 0u);
   EXPECT_THROW(RecheckRemainingPath(good_, NAN, 1, recheck), InvalidArgument);
+  // Contact with the ball allowed (as a plan's allowed contacts): the whole path passes.
+  recheck.from_point = 0;
+  collision::AllowedCollisions allowed(*recheck.world);
+  allowed.Allow("ball", "*");
+  recheck.allowed = &allowed;
+  r = ValidateTrajectory(good_, joints_, waypoints_[0], {}, &recheck);
+  EXPECT_TRUE(r.ok()) << r.Summary();
 }
 
 // Every rejection names the problem: the check, the point and its time, the joint, the value and the
