@@ -8,8 +8,9 @@
 #    `podman import`. <key> is a hash of that package list, so the base is made once and reused until
 #    the list changes (--refresh-base makes it again, e.g. for Debian point-release updates).
 # 2. The image (default localhost/synergos:latest) from deploy/Containerfile over that base, with
-#    the binaries of DIR/bin (default build/bin; built first when missing), robots/ and
-#    deploy/container/. Podman's layer cache makes an unchanged rebuild take seconds.
+#    the binaries synergosd, synergos and synergos-controller-sim of DIR/bin (default build/bin;
+#    built first when missing), robots/ and deploy/container/. Podman's layer cache makes an
+#    unchanged rebuild take seconds.
 #
 # Podman is run with deploy/podman/containers.conf (runtime runc, no default ulimits) through
 # CONTAINERS_CONF unless that variable is already set. Needs root (debootstrap) and the deploy group
@@ -43,7 +44,7 @@ for tool in podman debootstrap dpkg-query ldd; do
 done
 
 # --- the binaries -----------------------------------------------------------------------------
-binaries=(synergosd synergos)
+binaries=(synergosd synergos synergos-controller-sim)
 for b in "${binaries[@]}"; do
   if [ ! -x "$build_dir/bin/$b" ]; then
     say "building ${binaries[*]} in $build_dir (not built yet)"
@@ -61,9 +62,11 @@ for lib in $libs; do patterns+=("*/$(basename "$(readlink -f "$lib")")"); done
 # One dpkg query for all of them ("package[, package]: path" lines); i386 and cross copies ignored.
 owners=$(dpkg-query -S "${patterns[@]}" 2>/dev/null | grep -v -- '-i386\|-cross\|lib32\|libx32' || true)
 packages=()
+# awk reads all its input (the first match printed, no early exit): an exit before printf has
+# written everything kills printf with SIGPIPE, which pipefail and set -e turn into exit 141.
 for pattern in "${patterns[@]}"; do
   file=${pattern#\*/}
-  owner=$(printf '%s\n' "$owners" | awk -v f="/$file" 'index($0, f) && substr($0, length($0) - length(f) + 1) == f {print; exit}' |
+  owner=$(printf '%s\n' "$owners" | awk -v f="/$file" 'index($0, f) && substr($0, length($0) - length(f) + 1) == f && !n++ {print}' |
     cut -d: -f1 | cut -d, -f1)
   if [ -z "$owner" ]; then
     echo "build-image: no Debian package holds $file (a library built by hand cannot go into the image)" >&2

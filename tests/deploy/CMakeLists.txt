@@ -9,7 +9,7 @@ add_test(NAME container_image COMMAND /usr/bin/python3 ${_deploy_test} image --b
 set_tests_properties(container_image PROPERTIES LABELS container FIXTURES_SETUP synergos_image
                      SKIP_RETURN_CODE 77 TIMEOUT 1500 RESOURCE_LOCK synergos_podman)
 
-foreach(_case server-suite python-client restart replicas kube-play)
+foreach(_case server-suite python-client restart replicas kube-play execution)
   string(REPLACE "-" "_" _name "container_${_case}")
   add_test(NAME ${_name}
     COMMAND /usr/bin/python3 ${_deploy_test} ${_case} --build-dir ${PROJECT_BINARY_DIR}

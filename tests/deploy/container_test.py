@@ -10,6 +10,9 @@
                 a robot pinned by x-robot-id, a model written through one replica used by the other,
                 TLS at the proxy, a replica killed mid-load
   kube-play     deploy/kubernetes/synergosd.yaml run by `podman kube play` on the host network
+  execution     synergosd and synergos-controller-sim in separate containers: the simulator
+                registers, `synergos execute` (in a third container) runs to SUCCEEDED, and the
+                simulator's container killed mid-execution aborts it with the documented reason
 
 Every container runs with --network=host on free loopback ports. A case exits 77 (skipped) when
 podman cannot run containers here (containers.require_podman says why)."""
@@ -158,6 +161,10 @@ def case_image(args):
     check(cfg.get("User", "").split(":")[0] == "10001", "the image runs as uid 10001, not root")
     health = (inspect.get("Healthcheck") or inspect.get("HealthCheck") or cfg.get("Healthcheck") or {}).get("Test", [])
     check(any("synergos-healthcheck" in t for t in health), "the image's HEALTHCHECK runs the grpc health check")
+    p = containers.podman("run", "--rm", "--network=none", "--label", containers.TEST_LABEL, containers.image(),
+                          "synergos-controller-sim", "--help", check=False)
+    check(p.returncode == 0 and "--drop-heartbeats-after" in p.stdout,
+          "synergos-controller-sim runs in the image (its runtime libraries are there)")
 
 
 def case_server_suite(args):
@@ -501,9 +508,156 @@ def case_kube_play(args):
         finally:
             containers.podman("kube", "down", path, check=False, timeout=120)
 
+# The bound of docs/execution.md ("Supervision") for a disconnect is the 1 ms supervision tick after
+# the stream breaks, asserted as 0.25 s (heartbeat 0.2 s + 0.05 s) by tests/server; here the kill,
+# the kernel closing the container's socket and the server's decision cross a container boundary on
+# a loaded machine: the documented 0.25 s plus as much again.
+CONTAINER_REACTION_BOUND_S = 0.5
+
+
+def sim_events(path, kind):
+    if not os.path.exists(path):
+        return []
+    events = []
+    for line in open(path):
+        line = line.strip()
+        if line:
+            ev = json.loads(line)
+            if ev.get("ev") == kind:
+                events.append(ev)
+    return events
+
+
+def case_execution(args):
+    containers.require_podman()
+    containers.require_image()
+    import signal
+    cli = os.path.join(args.build_dir, "bin", "synergos")
+    with containers.TempDir("synergos-execution") as work:
+        os.chmod(work, 0o755)
+        m = containers.generate_client(work)
+        logs = os.path.join(work, "sim")
+        os.makedirs(logs)
+        port = containers.free_port()
+        address = "127.0.0.1:%d" % port
+        server = containers.Container(tag="synergos-exec", env={"SYNERGOS_LISTEN": address, "SYNERGOS_WORKERS": "2"})
+        sim = None
+        started = time.time()
+        try:
+            containers.wait_serving(m, address, container=server)
+            # The simulator in its own container of the same image (the entry point runs any command).
+            sim = containers.Container(
+                tag="synergos-sim", mounts=["%s:/var/log/synergos-sim:U" % logs],
+                args=["synergos-controller-sim", "--server", address, "--id", "left_arm", "--group", "left_arm",
+                      "--rate", "125", "--initial", "home", "--log", "/var/log/synergos-sim/sim.jsonl"])
+            sim_log = os.path.join(logs, "sim.jsonl")
+            api = Api(m, address)
+            ex = m["execution"]
+            execution = m["execution_grpc"].ExecutionStub(api.channel)
+            deadline = time.time() + 30
+            info = None
+            while time.time() < deadline:
+                if not sim.running():
+                    raise RuntimeError("the simulator's container exited: " + sim.logs()[-2000:])
+                listed = api.call(execution.ListControllers, ex.ListControllersRequest()).controllers
+                info = next((c for c in listed if c.controller_id == "left_arm" and c.last_state_age_s >= 0), None)
+                if info is not None:
+                    break
+                time.sleep(0.1)
+            check(info is not None and info.rate_hz == 125 and len(info.joint_names) == 6,
+                  "the simulator in its container registers left_arm (6 joints, 125 Hz) and reports its state")
+            desc = api.call(api.robot.GetRobot, m["robot"].GetRobotRequest())
+            states = {s.name: dict(zip(s.values.names, s.values.positions)) for s in desc.named_states}
+            home = [states["home"][j] for j in info.joint_names]
+            ready = [states["ready"][j] for j in info.joint_names]
+            check(max(abs(a - b) for a, b in zip(info.positions, home)) < 1e-9, "it starts at home")
+
+            # 1. `synergos execute` from a third container: a straight path home -> ready, timed by
+            # the server, streamed to the simulator's container, SUCCEEDED.
+            p = containers.podman("run", "--rm", "--network=host", "--label", containers.TEST_LABEL,
+                                  containers.image(), "synergos", "--server", address, "--no-progress", "--json",
+                                  "execute", "--group", "left_arm", "--goal", "ready", check=False, timeout=120)
+            if p.returncode != 0:
+                print(p.stdout.strip()[-1500:], p.stderr.strip()[-1500:])
+            status = json.loads(p.stdout)
+            check(p.returncode == 0 and status.get("state") == "SUCCEEDED",
+                  "`synergos execute --group left_arm --goal ready` in a container exits 0, SUCCEEDED")
+            exec_id = status["execution_id"]
+            after = api.call(execution.ListControllers, ex.ListControllersRequest()).controllers[0]
+            err = max(abs(a - b) for a, b in zip(after.positions, ready))
+            check(err <= 0.001 and after.execution_id == "",
+                  "the simulator reports the goal ready (largest error %.2g rad <= 0.001) and is free again" % err)
+            batches = [b for b in sim_events(sim_log, "batch") if b["exec"] == exec_id]
+            points = [pt for b in batches if b["kind"] == "trajectory" for pt in b["points"]]
+            expected = int(round(float(status["duration_s"]) * 125)) + 1
+            check(len(points) >= 2 and abs(len(points) - expected) <= 2,
+                  "the simulator's log holds the 125 Hz setpoint stream (%d points for %.3f s)" %
+                  (len(points), float(status["duration_s"])))
+            check(max(abs(a - b) for a, b in zip(points[-1]["q"], ready)) < 1e-6 and
+                  all(abs(v) < 1e-9 for v in points[-1]["v"]) and any(b["final"] for b in batches),
+                  "its last setpoint is the goal at rest, in a batch marked final")
+            check(len([e for e in sim_events(sim_log, "start") if e["exec"] == exec_id]) == 1,
+                  "the simulator logged the start of the execution")
+
+            # 2. The simulator's container killed mid-execution: ABORTED, the documented reason.
+            p = subprocess.run([cli, "--server", address, "--no-progress", "--json", "execute", "--group", "left_arm",
+                                "--goal", "home", "--velocity-scaling", "0.2", "--no-wait"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=60)
+            check(p.returncode == 0, "a slow execution ready -> home is accepted (--no-wait)")
+            accepted = json.loads(p.stdout)
+            exec_id = accepted["execution_id"]
+            start_s = float(accepted["status"]["start_time_s"])
+            duration = float(accepted["status"]["duration_s"])
+            check(duration > 1.0, "it lasts %.2f s, long enough to be killed in the middle" % duration)
+            watch = subprocess.Popen([cli, "--server", address, "--no-progress", "execute", "--watch", exec_id],
+                                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            pid = int(containers.podman("inspect", "--format", "{{.State.Pid}}", sim.name).stdout.strip())
+            comm = open("/proc/%d/comm" % pid).read().strip()
+            check(comm.startswith("synergos-contro"), "the container's process is the simulator (pid %d)" % pid)
+            # The server's clock is CLOCK_MONOTONIC of the host, which containers share: time.monotonic().
+            time.sleep(max(0.0, start_s + 0.4 * duration - time.monotonic()))
+            mid = api.call(execution.GetExecution, ex.GetExecutionRequest(execution_id=exec_id)).status
+            check(mid.state == ex.ExecutionStatus.RUNNING, "the execution is RUNNING when the simulator is killed")
+            killed_at = time.monotonic()
+            os.kill(pid, signal.SIGKILL)
+            out, _ = watch.communicate(timeout=60)
+            print(out.strip()[-1500:])
+            check(watch.returncode == 1 and "ABORTED" in out,
+                  "`synergos execute --watch` on the host exits 1 (ABORTED)")
+            final = api.call(execution.GetExecution, ex.GetExecutionRequest(execution_id=exec_id)).status
+            check(final.state == ex.ExecutionStatus.ABORTED and
+                  "controller 'left_arm' disconnected (its stream ended)" in final.reason,
+                  "ABORTED with the documented reason: %s" % final.reason)
+            reaction = final.end_time_s - killed_at
+            print("kill -> abort decided: %.1f ms (bound %.0f ms)" % (1000 * reaction, 1000 * CONTAINER_REACTION_BOUND_S))
+            check(0.0 <= reaction <= CONTAINER_REACTION_BOUND_S,
+                  "the server decides %.1f ms after the kill (within %.0f ms)" %
+                  (1000 * reaction, 1000 * CONTAINER_REACTION_BOUND_S))
+            check(final.end_time_s < start_s + duration, "before the trajectory's end: it was cut short")
+            deadline = time.time() + 20
+            while sim.running() and time.time() < deadline:
+                time.sleep(0.05)
+            check(not sim.running() and sim.exit_code() == 137, "the simulator's container is gone (137, SIGKILL)")
+            left = api.call(execution.ListControllers, ex.ListControllersRequest()).controllers
+            check(len(left) == 0, "the killed controller is unregistered")
+            containers.wait_serving(m, address, timeout=10, container=server)  # raises if not
+            print("ok: synergosd is still SERVING")
+            api.close()
+            print("execution case: %.1f s" % (time.time() - started))
+        except Exception:
+            for name, c in (("synergosd", server), ("simulator", sim)):
+                if c is not None:
+                    print("---- %s log (end)\n%s" % (name, c.logs()[-2500:]))
+            raise
+        finally:
+            for c in (sim, server):
+                if c is not None:
+                    c.remove()
+
 
 CASES = {"image": case_image, "server-suite": case_server_suite, "python-client": case_python_client,
-         "restart": case_restart, "replicas": case_replicas, "kube-play": case_kube_play}
+         "restart": case_restart, "replicas": case_replicas, "kube-play": case_kube_play,
+         "execution": case_execution}
 
 
 def main():

@@ -133,7 +133,8 @@ def generate_client(work):
     out = os.path.join(work, "generated")
     os.makedirs(out, exist_ok=True)
     protos = ["synergos/v1/%s.proto" % n for n in
-              ("common", "model", "robot", "scene", "planning", "mapping", "synergies", "evaluation")]
+              ("common", "model", "robot", "scene", "planning", "mapping", "synergies", "evaluation",
+               "execution")]
     try:
         import grpc_tools  # noqa: F401
         cmd = [sys.executable, "-m", "grpc_tools.protoc"]
@@ -149,7 +150,7 @@ def generate_client(work):
         open(os.path.join(out, pkg, "__init__.py"), "a").close()
     sys.path.insert(0, out)
     mods = {}
-    for n in ("common", "robot", "scene", "planning", "mapping", "synergies", "evaluation"):
+    for n in ("common", "robot", "scene", "planning", "mapping", "synergies", "evaluation", "execution"):
         mods[n] = importlib.import_module("synergos.v1.%s_pb2" % n)
         mods[n + "_grpc"] = importlib.import_module("synergos.v1.%s_pb2_grpc" % n)
     mods["health"] = importlib.import_module("health.v1.health_pb2")
