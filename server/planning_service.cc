@@ -532,7 +532,7 @@ void FillResult(const robot::RobotModel& robot, const PreparedPlan& p, const pla
   m->set_iterations(res.iterations);
   m->set_tree_nodes(res.tree_nodes);
   m->set_collision_checks(res.collision_checks);
-  m->set_valid_motion_rate(-1.0);
+  m->set_valid_motion_rate(res.valid_motion_rate);
   m->set_fraction_in_box(res.path.empty() ? -1.0 : res.metrics.fraction_in_box);
   m->set_human_likeness(-1.0);
   m->set_upstream(-1.0);

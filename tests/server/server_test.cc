@@ -612,6 +612,9 @@ TEST_F(ServerTest, PlanArmsHomeToReady) {
   EXPECT_GT(res.metrics().planning_time_s(), 0.0);
   EXPECT_LE(res.metrics().solve_time_s(), res.metrics().planning_time_s());
   EXPECT_GT(res.metrics().collision_checks(), 0);
+  // The winner's share of valid motion checks: a real rate, not the -1 of "not counted".
+  EXPECT_GT(res.metrics().valid_motion_rate(), 0.0);
+  EXPECT_LE(res.metrics().valid_motion_rate(), 1.0);
 
   // Model and planner "auto": the best arms model by task likeness (shipped defaults may have
   // one) with the synergy planner, or RRTConnect without synergies when there is none.
