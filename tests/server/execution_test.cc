@@ -485,11 +485,13 @@ TEST_F(ExecutionTest, BusyControllerIsRefusedAndStopDeceleratesWithinTheLimits) 
     moved = std::max(moved, std::abs(c.q[n - 1][j] - NamedValues("ready", joints)[j]));
   }
   EXPECT_GT(moved, 0.05);  // stopped well before the goal
-  // The simulator ends at the stop's last point.
+  // The simulator ends at the stop's last point: within 1e-4 rad (a tenth of the path tolerance),
+  // since the server reports "settled" within its tolerance and the simulator may be ended one
+  // tick before its last, nearly motionless, step (a few µrad at the stop's deceleration).
   const auto exit = sim.Events("exit");
   ASSERT_EQ(exit.size(), 1u);
   for (std::size_t j = 0; j < joints.size(); ++j)
-    EXPECT_NEAR(exit[0]["q"][j].get<double>(), c.q.back()[j], 1e-6);
+    EXPECT_NEAR(exit[0]["q"][j].get<double>(), c.q.back()[j], 1e-4);
 }
 
 TEST_F(ExecutionTest, LostHeartbeatsAbortAndStopWithinTheBound) {
