@@ -265,7 +265,7 @@ void ExecutionEngine::OnState(Controller& c, const v1::ControllerState& s, doubl
     const double t = execution::ToServerClock(s.time_s(), p.clock_offset) - e.start;
     const execution::Deviation d =
         execution::MeasurePathDeviation(p.part.sampled.points, p.part.joints, t, p.clock_uncertainty, q,
-                                        &p.hint);
+                                        &p.hint, e.tolerance);
     e.max_deviation = std::max(e.max_deviation, d.value);
     if (const auto fault = execution::DeviationFault(d, p.part.joints, t, e.tolerance)) {
       e.fault_last_state = now;

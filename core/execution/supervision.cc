@@ -55,9 +55,11 @@ Deviation MeasureDeviation(const std::vector<trajectory::TrajectoryPoint>& point
 
 Deviation MeasurePathDeviation(const std::vector<trajectory::TrajectoryPoint>& points,
                                const std::vector<trajectory::TrajectoryJoint>& joints, double t,
-                               double window, const Eigen::VectorXd& reported, std::size_t* hint) {
+                               double window, const Eigen::VectorXd& reported, std::size_t* hint,
+                               double accept_below) {
   Deviation best = MeasureDeviation(points, joints, t, reported, hint);
   if (!(window > 0.0) || points.empty()) return best;  // NaN or non-positive: no window
+  if (best.value <= accept_below) return best;         // within tolerance already
   window = std::min(window, kMaxDeviationWindow);
   const std::size_t start_hint = hint != nullptr ? *hint : 0;
   const auto at = [&](double tau) {

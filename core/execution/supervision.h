@@ -60,11 +60,14 @@ inline constexpr double kMaxDeviationWindow = 0.02;
 /// The window is the uncertainty of the report's time on the server's clock (half the round trip of
 /// the probe behind the controller's clock offset), clamped to [0, kMaxDeviationWindow]; with a
 /// zero window this is MeasureDeviation at t. A controller that is on the path but whose clock is
-/// estimated a few ms off is therefore not aborted, while one off the path still is.
+/// estimated a few ms off is therefore not aborted, while one off the path still is. When the
+/// deviation at t is at most `accept_below` (the caller's tolerance) the window is not searched:
+/// the supervision loop pays for the search only for a state that would otherwise be a fault.
 /// @throws InvalidArgument ("positions") for a wrong size.
 Deviation MeasurePathDeviation(const std::vector<trajectory::TrajectoryPoint>& points,
                                const std::vector<trajectory::TrajectoryJoint>& joints, double t,
-                               double window, const Eigen::VectorXd& reported, std::size_t* hint = nullptr);
+                               double window, const Eigen::VectorXd& reported, std::size_t* hint = nullptr,
+                               double accept_below = 0.0);
 
 /// The fault message of a deviation beyond `tolerance`, or nothing: "joint 'J' deviates D from the
 /// trajectory at t = T s (expected E, reported R; path tolerance TOL)".

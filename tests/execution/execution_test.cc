@@ -243,6 +243,9 @@ TEST(Supervision, DeviationAgainstInterpolatedSetpointsWrapsContinuousJoints) {
   EXPECT_NEAR(MeasurePathDeviation(pts, joints, 0.5, 1.0, Eigen::Vector2d(0.6, 3.1)).value,
               0.1 - kMaxDeviationWindow, 1e-9);
   EXPECT_THROW(MeasurePathDeviation(pts, joints, 0.5, 0.01, Eigen::Vector3d::Zero()), InvalidArgument);
+  // Within the caller's tolerance at t already: the window is not searched (the timed deviation).
+  EXPECT_NEAR(MeasurePathDeviation(pts, joints, 0.5, 0.006, late, nullptr, 0.01).value, 5e-3, 1e-9);
+  EXPECT_NEAR(MeasurePathDeviation(pts, joints, 0.5, 0.006, late, nullptr, 1e-3).value, 0.0, 1e-6);
 }
 
 TEST(StartSync, StartTimesOffsetsAndGrids) {
