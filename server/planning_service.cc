@@ -456,6 +456,7 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
   if (p.model && p.model->box) q.box = std::make_shared<const synergy::SynergyBox>(*p.model->box);
   // Post-processing: core/planning's shortcutting, keeping the path in B_k when there is a box.
   q.shortcut.enabled = r.has_simplify() ? r.simplify() : true;
+  q.params.try_direct_motion = r.has_try_direct_motion() ? r.try_direct_motion() : true;
   q.shortcut.keep_in_box = q.shortcut.enabled && q.box != nullptr;
   if (planner.empty() || planner == "auto") {
     q.planner = p.model && p.model->box && p.model->box->dimension() >= 1 ? planning::kZosRrtConnect
@@ -549,6 +550,7 @@ void FillResult(const robot::RobotModel& robot, const PreparedPlan& p, const pla
   }
   out->set_seed(res.seed);
   out->set_winning_instance(res.winning_instance);
+  out->set_direct_motion(res.direct_motion);
   out->set_planner(p.request.planner);
   for (const RankedModel& c : p.choices) {
     auto* mc = out->add_model_choices();

@@ -41,6 +41,7 @@ struct PlanArgs {
   double acceleration_scaling = 0.0;
   std::string padding;
   bool no_timing = false;
+  bool no_direct = false;
   double rate_hz = 0.0;
   bool unary = false;
   bool print_path = false;
@@ -113,6 +114,7 @@ v1::PlanRequest BuildRequest(Session& s, const PlanArgs& a) {
     req.mutable_padding()->set_validation_margin(v.size() == 2 ? v[1] : std::min(v[0], 0.002));
   }
   if (a.no_timing) req.set_time_parameterise(false);
+  if (a.no_direct) req.set_try_direct_motion(false);
   if (a.rate_hz > 0) req.set_trajectory_rate_hz(a.rate_hz);
   return req;
 }
@@ -155,7 +157,10 @@ void PrintResult(const v1::PlanResult& r, bool print_path, bool print_trajectory
   Line("synergy metrics", "in B_k " + (m.fraction_in_box() < 0 ? std::string("n/a") : Fixed(100 * m.fraction_in_box(), 1) + " %") +
                               ", H " + Metric(m.human_likeness()) + ", U " + Metric(m.upstream()));
   Line("queries", std::to_string(m.num_queries()) + " raced, " + std::to_string(m.num_valid_queries()) + " valid");
-  Line("seed", std::to_string(r.seed()) + (r.winning_instance() >= 0 ? " (instance " + std::to_string(r.winning_instance()) + " won)" : ""));
+  Line("seed", std::to_string(r.seed()) +
+                  (r.direct_motion()             ? " (the straight motion was free: no planner instance ran)"
+                   : r.winning_instance() >= 0 ? " (instance " + std::to_string(r.winning_instance()) + " won)"
+                                               : ""));
   Line("scene version", std::to_string(r.scene_version()));
   if (print_path && t.points_size() > 0) {
     std::vector<std::string> names(t.joint_names().begin(), t.joint_names().end());
@@ -287,6 +292,8 @@ void AddPlanCommand(CLI::App& app, Commands& cmds) {
       "--padding", a->padding,
       "this plan's padding PLANNING[,VALIDATION] in m (default the scene's; the scene keeps its own)");
   p->add_flag("--no-timing", a->no_timing, "return the path only, no time-parameterised trajectory");
+  p->add_flag("--no-direct", a->no_direct,
+              "always race the planners, even when the straight motion from start to goal is free");
   p->add_option("--rate", a->rate_hz, "sampling rate of the timed trajectory, Hz (default 125)");
   p->add_flag("--unary", a->unary, "call Planning.Plan (no progress events) instead of PlanWithProgress");
   p->add_flag("--path", a->print_path, "print every waypoint of the path");

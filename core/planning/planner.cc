@@ -42,7 +42,7 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
 constexpr int kDeterministicIterations = 20000;
 
 // Stream tags of MixSeed: the query procedure and the instances draw from unrelated sequences.
-constexpr std::uint64_t kQueryStream = 0x5155455259ull;  // "QUERY"
+constexpr std::uint64_t kQueryStream = 0x5155455259ull;     // "QUERY"
 constexpr std::uint64_t kShortcutStream = 0x53484f5254ull;  // "SHORT"
 
 struct InstanceOutcome {
@@ -235,6 +235,57 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
                                                      std::to_string(selection.num_attempts) + " candidates");
   }
 
+  // q_start -> q'_start + plan + q'_goal -> q_goal (Fig 4.3), shortcut on request, and its metrics.
+  // For RRTConnect the plan's ends are q_start and q_goal themselves (up to the SO2 wrap of a
+  // continuous joint).
+  auto complete = [&](const Query& query, const std::vector<Eigen::VectorXd>& plan) {
+    auto differs = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+      return (a - b).lpNorm<Eigen::Infinity>() > 1e-9;
+    };
+    std::vector<Eigen::VectorXd>& path = result.path;
+    if (in_box) {
+      path.push_back(query.start);
+      for (const auto& q : plan) {
+        if (differs(q, path.back())) path.push_back(q);
+      }
+      if (differs(query.goal, path.back())) path.push_back(query.goal);
+    } else {
+      path = plan;
+      path.front() = query.start;
+      if (request.planner != kHandArm) path.back() = query.goal;  // hand_arm: the goal it reached
+    }
+    if (request.shortcut.enabled) {
+      const PathMetrics before =
+          ComputePathMetrics(model, group, path, request.box.get(), params.motion_resolution_rad);
+      std::mt19937_64 shortcut_rng(MixSeed(result.seed, kShortcutStream));
+      result.shortcut =
+          ShortcutPath(path, query_checker, request.box.get(), request.shortcut, shortcut_rng, &job);
+      result.shortcut.fraction_in_box_before = before.fraction_in_box;
+      result.collision_checks += result.shortcut.collision_checks;
+    }
+    result.metrics = ComputePathMetrics(model, group, path, request.box.get(), params.motion_resolution_rad);
+    result.shortcut.fraction_in_box_after = request.shortcut.enabled ? result.metrics.fraction_in_box : -1.0;
+    return finish(PlanningStatus::kSolved, "");
+  };
+
+  // ---- the direct motion (PlanningParams::try_direct_motion) ----
+  // The first query is the one closest to B_k; its ends and their connections to B_k were checked
+  // by the query procedure, so only the straight motion between the ends is left to check.
+  if (params.try_direct_motion && (zos || request.planner == kRrtConnect)) {
+    const Query& query = selection.queries.front();
+    const Eigen::VectorXd& from = in_box ? query.start_in_box : query.start;
+    const Eigen::VectorXd& to = in_box ? query.goal_in_box : query.goal;
+    const std::int64_t checks_before = query_checker.collision_checks();
+    const bool free = query_checker.CheckMotion(from, to, &job);
+    result.collision_checks += query_checker.collision_checks() - checks_before;
+    if (free && !job.ShouldStop()) {
+      result.direct_motion = true;
+      result.winning_query = 0;
+      result.valid_motion_rate = 1.0;
+      return complete(query, {from, to});
+    }
+  }
+
   // ---- the race ----
   const int n = params.instances;
   const int num_queries = static_cast<int>(selection.queries.size());
@@ -328,8 +379,8 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
     std::int64_t evaluations = 0;
     // ZOS counts its own iterations; RRTConnect's budget is its termination condition's
     // evaluations (one per iteration, plus one for the first goal).
-    const auto ptc =
-        TerminationCondition(token, zos || hd_planner != nullptr || counters != nullptr ? 0 : budget, &evaluations);
+    const auto ptc = TerminationCondition(
+        token, zos || hd_planner != nullptr || counters != nullptr ? 0 : budget, &evaluations);
     const ob::PlannerStatus status = planner->solve(ptc);
     rep.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
     if (counters != nullptr) {
@@ -407,7 +458,8 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
     winner = -1;  // lowest cost, ties to the lowest index
     for (int i = 0; i < n; ++i) {
       const InstanceReport& r = outcomes[static_cast<std::size_t>(i)].report;
-      if (r.solved && (winner < 0 || r.cost < outcomes[static_cast<std::size_t>(winner)].report.cost)) winner = i;
+      if (r.solved && (winner < 0 || r.cost < outcomes[static_cast<std::size_t>(winner)].report.cost))
+        winner = i;
     }
   }
   if (winner < 0) {
@@ -429,33 +481,7 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
                                static_cast<double>(win.report.valid_motions + win.report.invalid_motions);
   }
 
-  // q_start -> q'_start + plan + q'_goal -> q_goal (Fig 4.3). For RRTConnect the plan's ends are
-  // q_start and q_goal themselves (up to the SO2 wrap of a continuous joint).
-  auto differs = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    return (a - b).lpNorm<Eigen::Infinity>() > 1e-9;
-  };
-  std::vector<Eigen::VectorXd>& path = result.path;
-  if (in_box) {
-    path.push_back(query.start);
-    for (const auto& q : win.plan) {
-      if (differs(q, path.back())) path.push_back(q);
-    }
-    if (differs(query.goal, path.back())) path.push_back(query.goal);
-  } else {
-    path = win.plan;
-    path.front() = query.start;
-    if (request.planner != kHandArm) path.back() = query.goal;  // hand_arm: the goal it reached
-  }
-  if (request.shortcut.enabled) {
-    const PathMetrics before = ComputePathMetrics(model, group, path, request.box.get(), params.motion_resolution_rad);
-    std::mt19937_64 shortcut_rng(MixSeed(result.seed, kShortcutStream));
-    result.shortcut = ShortcutPath(path, query_checker, request.box.get(), request.shortcut, shortcut_rng, &job);
-    result.shortcut.fraction_in_box_before = before.fraction_in_box;
-    result.collision_checks += result.shortcut.collision_checks;
-  }
-  result.metrics = ComputePathMetrics(model, group, path, request.box.get(), params.motion_resolution_rad);
-  result.shortcut.fraction_in_box_after = request.shortcut.enabled ? result.metrics.fraction_in_box : -1.0;
-  return finish(PlanningStatus::kSolved, "");
+  return complete(query, win.plan);
 }
 
 PathMetrics ComputePathMetrics(const robot::RobotModel& model, const robot::Group& group,

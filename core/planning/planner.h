@@ -30,13 +30,13 @@ namespace synergos::planning {
 /// Planner ids of PlanningRequest::planner.
 inline constexpr const char* kZosRrtConnect = "zos_rrtconnect";  ///< ZosRrtConnect in B_k
 inline constexpr const char* kRrtConnect = "rrtconnect";         ///< OMPL's RRTConnect, full group space
-inline constexpr const char* kHdRrtStar = "hd_rrtstar";          ///< HD-RRT* (hd_rrtstar.h), C or B_k; anytime
-inline constexpr const char* kRrtStar = "rrtstar";                ///< OMPL's RRTstar, path length, C; anytime
+inline constexpr const char* kHdRrtStar = "hd_rrtstar";  ///< HD-RRT* (hd_rrtstar.h), C or B_k; anytime
+inline constexpr const char* kRrtStar = "rrtstar";       ///< OMPL's RRTstar, path length, C; anytime
 /// First-order planners (first_order.h; need `synergy_tree`), full group space.
-inline constexpr const char* kVfRrt = "vf_rrt";                  ///< VF-RRT with the adaptive λ (Eq 4.12)
+inline constexpr const char* kVfRrt = "vf_rrt";                   ///< VF-RRT with the adaptive λ (Eq 4.12)
 inline constexpr const char* kVfRrtOriginal = "vf_rrt_original";  ///< OMPL's VFRRT (Ko et al. 2014)
-inline constexpr const char* kFosKpiece = "fos_kpiece";          ///< FOS-KPIECE (Section 4.4.2)
-inline constexpr const char* kFosBkpiece = "fos_bkpiece";        ///< FOS-BKPIECE (Algorithms 9-10)
+inline constexpr const char* kFosKpiece = "fos_kpiece";           ///< FOS-KPIECE (Section 4.4.2)
+inline constexpr const char* kFosBkpiece = "fos_bkpiece";         ///< FOS-BKPIECE (Algorithms 9-10)
 /// Chapter 5 planners (docs/planning.md, "Chapter 5 planners"), full group space.
 inline constexpr const char* kApproach = "approach";  ///< base + upper body, sector tree (Alg 12)
 inline constexpr const char* kHandArm = "hand_arm";   ///< hand-arm multi-goal (Algorithms 13-14)
@@ -72,6 +72,13 @@ struct PlanningParams {
   /// and in a race it stops the others; >= 0, 0 = none (run to the deadline or the budget).
   /// Default 0.
   double cost_target = 0.0;
+  /// Before the race, try the straight motion of the first selected query: for kRrtConnect
+  /// q_start -> q_goal, for kZosRrtConnect q'_start -> q'_goal inside B_k (the path stays
+  /// q_start -> q'_start -> q'_goal -> q_goal, Fig 4.3). When it is collision-free it is the plan
+  /// and no instance runs (PlanningResult::direct_motion); the other planners ignore it. Default
+  /// false: the thesis experiments measure the planners themselves. The server turns it on unless
+  /// a request says otherwise (PlanRequest.try_direct_motion).
+  bool try_direct_motion = false;
 };
 
 /// HD-RRT* (thesis Section 4.3; docs/planning.md "HD-RRT*").
@@ -80,9 +87,9 @@ struct HdRrtStarOptions {
   std::vector<std::vector<Eigen::VectorXd>> demonstrations;
   /// λ, σ of Eq 4.5-4.8 and the numerics of Eq 4.9.
   PotentialFieldParams field;
-  double p_grad = 0.1;     ///< P_grad of Alg 7, [0, 1]; thesis 0.1
-  double p_bias = 0.1;     ///< P_bias, sampling near the best path, [0, 1]; thesis 0.1
-  double goal_bias = 0.05; ///< probability of sampling q_goal, [0, 1]
+  double p_grad = 0.1;      ///< P_grad of Alg 7, [0, 1]; thesis 0.1
+  double p_bias = 0.1;      ///< P_bias, sampling near the best path, [0, 1]; thesis 0.1
+  double goal_bias = 0.05;  ///< probability of sampling q_goal, [0, 1]
   /// Plan in B_k of PlanningRequest::box (k >= 1) instead of the full group space C.
   bool in_box = false;
   /// The arms of Eq 4.7-4.8 (body sets of these groups).
@@ -213,7 +220,10 @@ struct PlanningResult {
   /// With PlanningRequest::shortcut.enabled: what the shortcutting did (metrics are after it).
   ShortcutReport shortcut;
   std::uint64_t seed = 0;  ///< the request's seed (drawn when absent)
+  /// -1 without a winner, and when the direct motion was the plan (direct_motion).
   int winning_instance = -1;
+  /// PlanningParams::try_direct_motion found the straight motion free: no instance ran.
+  bool direct_motion = false;
   std::uint64_t winning_seed = 0;
   int winning_query = -1;
   /// Wall-clock seconds: the whole call, its query procedure, its race (pool start to last

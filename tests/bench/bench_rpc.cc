@@ -1,9 +1,12 @@
 // synergos-bench rpc: the cost of the gRPC layer of synergosd on loopback. Starts the real server
 // on a free loopback port, then measures, in this process:
 //   - a 64-byte unary baseline call (Scene.GetSceneVersion): latency p50 / p99;
-//   - a trivial plan (left arm, elbow +0.05 rad, RRTConnect, one instance): end-to-end latency and
-//     its overhead = end-to-end minus the core time the response reports (metrics.planning_time_s),
-//     p50 / p99, and the overhead's ratio to the baseline call;
+//   - a trivial plan (left arm, elbow +0.05 rad, RRTConnect, one instance; its straight motion is
+//     free, so the server answers it without racing): end-to-end latency and its overhead =
+//     end-to-end minus the core time the response reports (metrics.planning_time_s), p50 / p99,
+//     and the overhead's ratio to the baseline call;
+//   - the same plan with try_direct_motion false (RRTConnect searches, ~0.3 ms of core time plus
+//     the timing of its longer path): the same figures;
 //   - Plan throughput of the demonstration plan (arms, home -> ready, RRTConnect, one instance per
 //     plan) with 1, 2, 8 and 32 concurrent clients, and each level's ratio to one client.
 // Options: --calls N (baseline and trivial plans, default 2000 / 500), --plans N (per throughput
@@ -40,8 +43,9 @@ class Server {
     if (::mkdtemp(dir) == nullptr) throw std::runtime_error("mkdtemp failed");
     dir_ = dir;
     const std::string port_file = dir_ + "/port";
-    std::vector<std::string> args = {SYNERGOSD_PATH, "--listen", "127.0.0.1:0", "--port-file", port_file,
-                                     "--models-dir", dir_, "--log-level", "warn", "--queue-limit", "128"};
+    std::vector<std::string> args = {SYNERGOSD_PATH, "--listen",      "127.0.0.1:0", "--port-file",
+                                     port_file,      "--models-dir",  dir_,          "--log-level",
+                                     "warn",         "--queue-limit", "128"};
     pid_ = ::fork();
     if (pid_ == 0) {
       std::vector<char*> argv;
@@ -73,13 +77,15 @@ class Server {
 };
 
 void Deadline(grpc::ClientContext& ctx, double s) {
-  ctx.set_deadline(std::chrono::system_clock::now() +
-                   std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(s)));
+  ctx.set_deadline(
+      std::chrono::system_clock::now() +
+      std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(s)));
 }
 
 double Percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
+  const std::size_t i =
+      std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
   return v[i];
 }
 
@@ -106,6 +112,59 @@ v1::PlanRequest DemoPlan() {
   r.set_num_instances(1);
   r.set_allowed_time_s(10);
   return r;
+}
+
+// Plans `request` `calls` times (after 20 warm-up calls) and prints, under `tag`, the end-to-end
+// latency, the overhead (end-to-end minus the core time the response reports) and where it goes,
+// from the response header: the scheduler hand-off (queue_time_s), the call's work around the plan
+// (server_time_s - planning_time_s: request conversion, result filling, logging) and the rest
+// (gRPC in and out, client and server threads waking up). False when no plan succeeded.
+bool MeasurePlanOverhead(v1::Planning::Stub& planning, const v1::PlanRequest& request, int calls,
+                         double baseline, const std::string& tag) {
+  std::vector<double> e2e, overhead, queue, around, transport, core, core_queries, core_timing;
+  int failed = 0, direct = 0;
+  for (int i = 0; i < calls + 20; ++i) {
+    grpc::ClientContext ctx;
+    Deadline(ctx, 10);
+    v1::PlanResponse out;
+    const auto t0 = Clock::now();
+    const grpc::Status s = planning.Plan(&ctx, request, &out);
+    const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!s.ok() || out.result().status().code() != v1::Status::SUCCESS) {
+      ++failed;
+      continue;
+    }
+    if (i < 20) continue;
+    if (out.result().direct_motion()) ++direct;
+    const double planning_time = out.result().metrics().planning_time_s();
+    e2e.push_back(t);
+    core.push_back(planning_time);
+    core_queries.push_back(out.result().metrics().query_selection_time_s());
+    core_timing.push_back(out.result().metrics().time_parameterisation_s());
+    overhead.push_back(t - planning_time);
+    queue.push_back(out.header().queue_time_s());
+    around.push_back(out.header().server_time_s() - planning_time);
+    transport.push_back(t - out.header().queue_time_s() - out.header().server_time_s());
+  }
+  if (e2e.empty()) {
+    std::fprintf(stderr, "rpc: no %s succeeded\n", tag.c_str());
+    return false;
+  }
+  using synergos::bench::Metric;
+  Metric(tag + "_e2e_p50", Percentile(e2e, 0.5) * 1e6, "us");
+  Metric(tag + "_e2e_p99", Percentile(e2e, 0.99) * 1e6, "us");
+  Metric(tag + "_core_p50", Percentile(core, 0.5) * 1e6, "us");
+  Metric(tag + "_core_queries_p50", Percentile(core_queries, 0.5) * 1e6, "us");
+  Metric(tag + "_core_timing_p50", Percentile(core_timing, 0.5) * 1e6, "us");
+  Metric(tag + "_overhead_p50", Percentile(overhead, 0.5) * 1e6, "us");
+  Metric(tag + "_overhead_p99", Percentile(overhead, 0.99) * 1e6, "us");
+  Metric(tag + "_overhead_over_baseline_p50", Percentile(overhead, 0.5) / baseline, "x");
+  Metric(tag + "_failures", failed);
+  Metric(tag + "_direct_motion_share", static_cast<double>(direct) / static_cast<double>(e2e.size()));
+  Metric(tag + "_queue_p50", Percentile(queue, 0.5) * 1e6, "us");
+  Metric(tag + "_around_core_p50", Percentile(around, 0.5) * 1e6, "us");
+  Metric(tag + "_transport_p50", Percentile(transport, 0.5) * 1e6, "us");
+  return true;
 }
 
 int RunRpcBench(const std::vector<std::string>& args) {
@@ -165,48 +224,22 @@ int RunRpcBench(const std::vector<std::string>& args) {
     if (!planning->Plan(&ctx, probe, &out).ok() || out.result().trajectory().points_size() == 0) return 1;
     elbow = out.result().trajectory().points(0).positions(2);  // left_arm order: pan, lift, elbow, ...
   }
-  const v1::PlanRequest trivial = TrivialPlan(elbow);
-  // Where the overhead goes, from the response header: the scheduler hand-off (queue_time_s), the
-  // call's work around the plan (server_time_s - planning_time_s: request conversion, result
-  // filling, logging) and the rest (gRPC in and out, client and server threads waking up).
-  std::vector<double> e2e, overhead, queue, around, transport;
-  int failed = 0;
-  for (int i = 0; i < plan_calls + 20; ++i) {
-    grpc::ClientContext ctx;
-    Deadline(ctx, 10);
-    v1::PlanResponse out;
-    const auto t0 = Clock::now();
-    const grpc::Status s = planning->Plan(&ctx, trivial, &out);
-    const double t = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (!s.ok() || out.result().status().code() != v1::Status::SUCCESS) {
-      ++failed;
-      continue;
-    }
-    if (i < 20) continue;
-    e2e.push_back(t);
-    overhead.push_back(t - out.result().metrics().planning_time_s());
-    queue.push_back(out.header().queue_time_s());
-    around.push_back(out.header().server_time_s() - out.result().metrics().planning_time_s());
-    transport.push_back(t - out.header().queue_time_s() - out.header().server_time_s());
-  }
-  if (e2e.empty()) {
-    std::fprintf(stderr, "rpc: no trivial plan succeeded\n");
-    return 1;
-  }
   using synergos::bench::Metric;
   Metric("rpc.baseline_unary_p50", Percentile(base, 0.5) * 1e6, "us");
   Metric("rpc.baseline_unary_p99", Percentile(base, 0.99) * 1e6, "us");
-  Metric("rpc.trivial_plan_e2e_p50", Percentile(e2e, 0.5) * 1e6, "us");
-  Metric("rpc.trivial_plan_e2e_p99", Percentile(e2e, 0.99) * 1e6, "us");
-  Metric("rpc.trivial_plan_overhead_p50", Percentile(overhead, 0.5) * 1e6, "us");
-  Metric("rpc.trivial_plan_overhead_p99", Percentile(overhead, 0.99) * 1e6, "us");
-  Metric("rpc.overhead_over_baseline_p50", Percentile(overhead, 0.5) / Percentile(base, 0.5), "x");
-  Metric("rpc.trivial_plan_failures", failed);
   Metric("rpc.baseline_queue_p50", Percentile(base_queue, 0.5) * 1e6, "us");
   Metric("rpc.baseline_transport_p50", Percentile(base_transport, 0.5) * 1e6, "us");
-  Metric("rpc.trivial_plan_queue_p50", Percentile(queue, 0.5) * 1e6, "us");
-  Metric("rpc.trivial_plan_around_core_p50", Percentile(around, 0.5) * 1e6, "us");
-  Metric("rpc.trivial_plan_transport_p50", Percentile(transport, 0.5) * 1e6, "us");
+  // The trivial plan: the straight motion is free, so the server answers it without racing
+  // (PlanRequest.try_direct_motion, on by default). The same plan searched by RRTConnect
+  // (try_direct_motion false) shows how the overhead grows with the time the call keeps a worker
+  // busy: gRPC's and the client's threads sleep meanwhile and must be woken.
+  v1::PlanRequest searched = TrivialPlan(elbow);
+  searched.set_try_direct_motion(false);
+  if (!MeasurePlanOverhead(*planning, TrivialPlan(elbow), plan_calls, Percentile(base, 0.5),
+                           "rpc.trivial_plan") ||
+      !MeasurePlanOverhead(*planning, searched, plan_calls, Percentile(base, 0.5), "rpc.searched_plan")) {
+    return 1;
+  }
 
   // Throughput of the demonstration plan.
   double one = 0.0;
@@ -236,12 +269,14 @@ int RunRpcBench(const std::vector<std::string>& args) {
     Metric(tag + "_ratio_to_1", one > 0 ? rate / one : 0.0, "x");
     Metric(tag + "_failures", bad.load());
   }
-  std::printf("planning threads: %u cores; throughput plans race one instance each on the server's shared pool\n",
-              std::thread::hardware_concurrency());
+  std::printf(
+      "planning threads: %u cores; throughput plans race one instance each on the server's shared pool\n",
+      std::thread::hardware_concurrency());
   return 0;
 }
 
 }  // namespace
 
-SYNERGOS_BENCH_SUITE("rpc", "synergosd on loopback: unary baseline, trivial-plan overhead p50/p99, Plan throughput",
+SYNERGOS_BENCH_SUITE("rpc",
+                     "synergosd on loopback: unary baseline, trivial-plan overhead p50/p99, Plan throughput",
                      RunRpcBench);

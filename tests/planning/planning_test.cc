@@ -464,6 +464,79 @@ TEST_F(BlockedLine, CancellationMidPlanStopsTheRace) {
   std::printf("  worst instance stop latency after cancel: %.3f ms\n", worst * 1e3);
 }
 
+// PlanningParams::try_direct_motion: a free straight motion is the plan and no instance runs; for
+// ZOS-RRTConnect the straight part joins the projections, so the path keeps the shape of Fig 4.3.
+TEST_F(PlanningTest, FreeStraightMotionIsThePlanWithoutARace) {
+  const auto world = World("empty");
+  MotionPlanner planner(world, *pool_);
+  PlanningRequest req = HomeToReady(kRrtConnect, nullptr);
+  req.params.try_direct_motion = true;
+  const PlanningResult r = planner.Plan(req);
+  Print("direct, RRTConnect", r);
+  ASSERT_EQ(r.status, PlanningStatus::kSolved) << r.message;
+  EXPECT_TRUE(r.direct_motion);
+  EXPECT_EQ(r.winning_instance, -1);
+  EXPECT_TRUE(r.instances.empty());
+  EXPECT_EQ(r.iterations, 0);
+  ASSERT_EQ(r.path.size(), 2u);
+  EXPECT_NEAR(r.metrics.joint_motion_rad, (ReadyArms() - HomeArms()).lpNorm<1>(), 1e-9);
+  EXPECT_GT(r.collision_checks, 10);  // the straight motion was checked, not assumed
+  ExpectValidPath(world, r.path, HomeArms(), ReadyArms());
+
+  // A 1-D B_k of samples on the straight line home -> ready (1 mrad noise): the projections of
+  // home and ready lie next to them, and the line between them is free like the line itself.
+  std::shared_ptr<const synergy::SynergyBox> box;
+  {
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> normal(0.0, 1e-3);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    Eigen::MatrixXd samples(200, 12);
+    for (int i = 0; i < 200; ++i) {
+      Eigen::VectorXd q = HomeArms() + uniform(rng) * (ReadyArms() - HomeArms());
+      for (int j = 0; j < 12; ++j) q[j] += normal(rng);
+      samples.row(i) = q.transpose();
+    }
+    box = std::make_shared<synergy::SynergyBox>(
+        synergy::ComputeBasis(samples,
+                              std::vector<synergy::CoordinateKind>(12, synergy::CoordinateKind::kAngular)),
+        synergy::SynergyBoxParams{});
+  }
+  ASSERT_EQ(box->dimension(), 1);
+  PlanningRequest zos = HomeToReady(kZosRrtConnect, box);
+  zos.params.try_direct_motion = true;
+  const PlanningResult z = planner.Plan(zos);
+  Print("direct, ZOS-RRTConnect", z);
+  ASSERT_EQ(z.status, PlanningStatus::kSolved) << z.message;
+  EXPECT_TRUE(z.direct_motion);
+  ASSERT_GE(z.path.size(), 3u);
+  EXPECT_LE(z.path.size(), 4u);
+  EXPECT_LT((z.path[1] - box->Project(HomeArms())).norm(), 1e-9);
+  EXPECT_LT((z.path[z.path.size() - 2] - box->Project(ReadyArms())).norm(), 1e-9);
+  EXPECT_GT(z.metrics.fraction_in_box, 0.8);
+  ExpectValidPath(world, z.path, HomeArms(), ReadyArms());
+
+  // Off (the core's default): the planners race as before.
+  req.params.try_direct_motion = false;
+  const PlanningResult raced = planner.Plan(req);
+  ASSERT_EQ(raced.status, PlanningStatus::kSolved) << raced.message;
+  EXPECT_FALSE(raced.direct_motion);
+  EXPECT_GE(raced.winning_instance, 0);
+}
+
+// A blocked straight motion costs one check and the race solves as without it.
+TEST_F(BlockedLine, BlockedStraightMotionFallsBackToTheRace) {
+  MotionPlanner planner(world_, *pool_);
+  PlanningRequest req = HomeToReady(kRrtConnect, nullptr);
+  req.params.try_direct_motion = true;
+  const PlanningResult r = planner.Plan(req);
+  Print("blocked line, direct tried", r);
+  ASSERT_EQ(r.status, PlanningStatus::kSolved) << r.message;
+  EXPECT_FALSE(r.direct_motion);
+  EXPECT_GE(r.winning_instance, 0);
+  EXPECT_FALSE(r.instances.empty());
+  ExpectValidPath(world_, r.path, HomeArms(), ReadyArms());
+}
+
 // Allowed contacts of one request: a ball around the right palm at `home` makes the start invalid;
 // allowed to touch anything it plans; the world is unchanged and the next request without them is
 // refused again. The allowed set must come from the planner's world.

@@ -686,6 +686,27 @@ TEST_F(ServerTest, PlanDeterministicIsReproducible) {
   EXPECT_EQ(a.result().winning_instance(), b.result().winning_instance());
 }
 
+// A free straight motion is answered without racing (PlanRequest.try_direct_motion, default on);
+// turned off, the planners race for the same goal.
+TEST_F(ServerTest, PlanFreeStraightMotionIsDirect) {
+  v1::PlanRequest r = TrivialPlan("plan-direct");
+  v1::PlanResponse out;
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), r, &out).ok());
+  ASSERT_EQ(out.result().status().code(), v1::Status::SUCCESS) << out.result().status().reason();
+  EXPECT_TRUE(out.result().direct_motion());
+  EXPECT_EQ(out.result().winning_instance(), -1);
+  EXPECT_EQ(out.result().metrics().iterations(), 0);
+  EXPECT_EQ(out.result().trajectory().points_size(), 2);
+  EXPECT_NEAR(out.result().metrics().path_length(), 0.05, 1e-9);
+  EXPECT_GE(out.result().timed_trajectory().points_size(), 2);
+
+  r.set_try_direct_motion(false);
+  ASSERT_TRUE(planning_->Plan(Ctx().get(), r, &out).ok());
+  ASSERT_EQ(out.result().status().code(), v1::Status::SUCCESS) << out.result().status().reason();
+  EXPECT_FALSE(out.result().direct_motion());
+  EXPECT_GE(out.result().winning_instance(), 0);
+}
+
 TEST_F(ServerTest, PlanPoseGoalAndProgressStream) {
   v1::ComputeFkRequest fk;
   fk.add_links("left_flange");
@@ -867,7 +888,7 @@ TEST_F(ServerTest, PlanBadInput) {
   // Still answering a valid plan.
   const grpc::Status after = planning_->Plan(Ctx().get(), DemoPlan("after-bad"), &out);
   ASSERT_TRUE(after.ok()) << after.error_message();
-  EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS);
+  EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS) << out.result().status().reason();
 }
 
 TEST_F(ServerTest, PlanStartInCollisionIsFailedPrecondition) {
