@@ -23,6 +23,8 @@ target_link_libraries(synergos-bench PRIVATE synergos::planning)
 target_link_libraries(synergos-bench PRIVATE synergos::trajectory)
 # bench_thesis: task files, model files and the task-set sampling of the server (server/goals.h).
 target_link_libraries(synergos-bench PRIVATE synergos::tasks synergos::synergy_storage synergos::server)
+# bench_thesis Table 5.3: the grasp types' hand postures of the demonstration generator.
+target_link_libraries(synergos-bench PRIVATE synergos::demo_generator)
 # bench_hd drives OMPL directly (the planar arm of Fig 4.8).
 target_include_directories(synergos-bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(synergos-bench PRIVATE ${OMPL_LIBRARIES})

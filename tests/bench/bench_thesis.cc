@@ -7,7 +7,7 @@
 // Usage: synergos-bench thesis [--robots DIR] [--out DIR] [--runs N] [--full] [--smoke]
 //                              [--only NAME[,NAME...]]
 //        synergos-bench table4_2 | table4_5 | table4_6 | table4_8 | table4_9 | table4_10 | table5_1
-//                       [same flags]
+//                       | table5_3 [same flags]
 //   default (quick): few runs per configuration, time limits min(thesis, 10 s), anytime planners
 //   (RRT*, HD-RRT*) stopped at 2 s; --full: the thesis's 100 runs and time limits; --smoke: one or
 //   two runs with short caps (the ctest check of the harness).
@@ -39,15 +39,19 @@
 #include "core/collision/collision_checker.h"
 #include "core/collision/collision_world.h"
 #include "core/common/error.h"
+#include "core/demo/generator_grasp.h"
+#include "core/mapping/hand_mapper.h"
 #include "core/planning/first_order.h"
 #include "core/planning/fos_kpiece.h"
 #include "core/planning/group_checker.h"
+#include "core/planning/hand_arm_planner.h"
 #include "core/planning/hd_rrtstar.h"
 #include "core/planning/ompl_bridge.h"
 #include "core/planning/planner.h"
 #include "core/planning/potential_field.h"
 #include "core/planning/thread_pool.h"
 #include "core/planning/vf_rrt.h"
+#include "core/robot/kinematics.h"
 #include "core/robot/robot_model.h"
 #include "core/scene/scene.h"
 #include "core/synergy/basis.h"
@@ -55,6 +59,7 @@
 #include "core/synergy/human_likeness.h"
 #include "core/synergy/storage.h"
 #include "core/synergy/vector_field.h"
+#include "core/tasks/grasp_taxonomy.h"
 #include "core/tasks/random.h"
 #include "core/tasks/sampling.h"
 #include "core/tasks/task_file.h"
@@ -1394,6 +1399,443 @@ Experiment Table51(const Options& opt, planning::ThreadPool& pool) {
   return e;
 }
 
+// ---- Table 5.3: the hand-arm multi-goal planner on the bookshelf (Section 5.2.4) ---------------
+
+// H of the hand motions against one basis everywhere. The thesis's reference, recordings of free
+// finger movements, does not exist here, and the grasp models hold zero-order synergies only; the
+// reference is therefore the pooled postural synergies of every hand sample of the 180 grasp
+// demonstrations (the five grasp models' covariances and means pooled), as a velocity basis of zero
+// mean: a hand motion along the main postural synergies is human-like (docs/experiments.md).
+synergy::SynergyBasis PooledHandBasis(const std::vector<const synergy::SynergyBasis*>& parts) {
+  const Eigen::Index n = parts.front()->mean.size();
+  double total = 0;
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(n);
+  for (const synergy::SynergyBasis* b : parts) {
+    total += b->num_samples;
+    mean += b->num_samples * b->mean;
+  }
+  mean /= total;
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n, n);
+  for (const synergy::SynergyBasis* b : parts) {
+    const Eigen::VectorXd d = b->mean - mean;
+    cov += (b->num_samples - 1) * b->covariance + b->num_samples * d * d.transpose();
+  }
+  cov /= total - 1;
+  return synergy::BasisFromCovariance(
+      Eigen::VectorXd::Zero(n), cov, static_cast<int>(total),
+      std::vector<synergy::CoordinateKind>(static_cast<std::size_t>(n), synergy::CoordinateKind::kLinear));
+}
+
+class ConstantFirstOrderField : public synergy::FirstOrderField {
+ public:
+  explicit ConstantFirstOrderField(synergy::SynergyBasis basis) : basis_(std::move(basis)) {}
+  const synergy::SynergyBasis* BasisAt(const Eigen::VectorXd&) const override { return &basis_; }
+
+ private:
+  synergy::SynergyBasis basis_;
+};
+
+// The bookshelf problem of one run: the robot's state (home at the drawn base), the 8 grasp goals
+// (Alg 14 lines 3-6) and why some were rejected.
+struct BookshelfRun {
+  Eigen::VectorXd start;  // full state
+  planning::GraspGoals goals;
+  std::vector<double> closure;  // per goal configuration: fraction of the closing motion kept
+  std::vector<double> backoff;  // per goal configuration: the hand backed off from the grasp, m
+  std::vector<std::string> names;
+};
+
+// The grasps' hand postures on the Allegro: the generator's posture template of each grasp type
+// (docs/generated-demonstrations.md, the postures the grasp models were learned from) and its
+// fully opened pre-grasp hand, both through the hand mapping of the models (core/mapping).
+struct GraspPostures {
+  Eigen::VectorXd open;
+  std::map<std::string, Eigen::VectorXd> closed;  // by grasp type
+};
+
+GraspPostures MapGraspPostures(const robot::RobotModelPtr& model, const tasks::Task& task,
+                               const Eigen::VectorXd& context) {
+  mapping::HandMapper mapper(model, mapping::Side::kRight);
+  auto map = [&](const Eigen::VectorXd& human) {
+    const std::vector<double> h(human.data(), human.data() + human.size());
+    return mapper.Map(h, Eigen::VectorXd(), "hand", &context).q;
+  };
+  GraspPostures p;
+  p.open = map(demo::OpenHandPosture());
+  for (const tasks::Grasp& g : task.grasps) {
+    if (!p.closed.count(g.type)) p.closed[g.type] = map(demo::GraspPostureTemplate(g.type));
+  }
+  return p;
+}
+
+// One run's goals (Alg 14 lines 3-6). Per grasp: the flange pose (object pose · grasp frame ·
+// flange-in-hand) and closed-form IK of the right arm (GraspGoalConfigurations, every solution,
+// nearest to the start first); the hand on its closing motion from the open pre-grasp hand to the
+// grasp type's posture, kept up to the last posture (steps of 5 % of the motion) before anything
+// comes within the planning margin. The grasps touch the cylinder (the palm of a wrap lies on it),
+// so a contact grasp is always inside the 1 cm margin: the goal is the grasp's pre-contact
+// configuration, the hand backed off along the grasp's approach direction (its pre-grasp offset) by
+// the least of 0, 5, ..., 40 mm that leaves the open hand free; the last centimetres and the
+// closing under contact are the grasp controller's. A grasp with no such configuration is rejected
+// (line 5).
+BookshelfRun BookshelfGoals(const robot::RobotModelPtr& model, const collision::CollisionWorldPtr& world,
+                            const tasks::Task& task, const tasks::TaskPoses& poses,
+                            const GraspPostures& postures, const std::string& group_name) {
+  BookshelfRun run;
+  run.start = model->HomeState();
+  const Eigen::Isometry3d& base = poses.start.base_world;
+  run.start[model->FindVariable("base_x_joint")] = base.translation().x();
+  run.start[model->FindVariable("base_y_joint")] = base.translation().y();
+  run.start[model->FindVariable("base_yaw_joint")] = std::atan2(base.linear()(1, 0), base.linear()(0, 0));
+  const robot::Group& group = model->FindGroup(group_name);
+  const robot::Group& hand = model->FindGroup("right_hand");
+  std::vector<int> hand_idx;
+  for (int v : hand.variables)
+    hand_idx.push_back(static_cast<int>(std::find(group.variables.begin(), group.variables.end(), v) -
+                                        group.variables.begin()));
+  planning::GroupChecker checker(world, group_name, run.start, 0.02);
+  collision::CollisionChecker contacts(world);
+  const Eigen::Isometry3d flange_in_hand = tasks::MadarFlangeInHand();
+  auto with_hand = [&](Eigen::VectorXd q, const Eigen::VectorXd& closed, double s) {
+    for (std::size_t h = 0; h < hand_idx.size(); ++h) {
+      const auto i = static_cast<Eigen::Index>(h);
+      q[hand_idx[h]] = postures.open[i] + s * (closed[i] - postures.open[i]);
+    }
+    return q;
+  };
+  for (const tasks::Grasp& g : task.grasps) {
+    const Eigen::Isometry3d hand_world = poses.goal.objects.at(g.object) * g.hand_in_object;
+    const Eigen::Vector3d away = g.pregrasp_offset.norm() > 0
+                                     ? Eigen::Vector3d(hand_world.linear() * g.pregrasp_offset.normalized())
+                                     : Eigen::Vector3d(-hand_world.linear().col(0));
+    const Eigen::VectorXd& closed = postures.closed.at(g.type);
+    bool found = false;
+    std::string why;
+    for (int back = 0; back <= 8 && !found; ++back) {
+      planning::GraspTarget t;
+      t.name = g.name;
+      t.family = g.family;
+      Eigen::Isometry3d h = hand_world;
+      h.translation() += 0.005 * back * away;
+      t.flange_world = h * flange_in_hand;
+      t.hand = closed;
+      const planning::GraspGoals ik =
+          planning::GraspGoalConfigurations(model, group_name, "right_arm", "right_hand", run.start, {t}, 8);
+      if (ik.configurations.empty() && back == 0)
+        why = ik.rejected.empty() ? "no IK solution" : ik.rejected.front();
+      for (const Eigen::VectorXd& q : ik.configurations) {
+        double kept = -1.0;
+        for (int step = 0; step <= 20; ++step) {
+          if (!checker.IsValid(with_hand(q, closed, step / 20.0))) break;
+          kept = step / 20.0;
+        }
+        if (kept < 0) {
+          if (back == 0 && why.empty()) {  // what the nearest solution's open hand touches at the grasp
+            Eigen::VectorXd full = run.start;
+            model->SetGroupValues(group, with_hand(q, closed, 0.0), full);
+            for (const collision::Contact& k :
+                 contacts.Contacts(full, *world->AllPairs(), collision::Margin::kPlanning)) {
+              if (why.size() < 160) why += (why.empty() ? "" : ", ") + k.body_a + "–" + k.body_b;
+            }
+          }
+          continue;
+        }
+        run.goals.configurations.push_back(with_hand(q, closed, kept));
+        run.goals.families.push_back(g.family);
+        run.goals.target.push_back(static_cast<int>(run.names.size()));
+        run.closure.push_back(kept);
+        run.backoff.push_back(0.005 * back);
+        run.names.push_back(g.name);
+        found = true;
+        break;
+      }
+    }
+    if (!found) run.goals.rejected.push_back(g.name + " (" + why + ")");
+  }
+  return run;
+}
+
+constexpr double kBookshelfPlanningMargin = 0.005;
+
+// Fractions of hand postures free at `margin` (the right arm at the start, 1000 draws each):
+// uniform within the hand's limits, and from the pre-grasp B_k (clamped to the limits).
+std::pair<double, double> FreeHandFractions(const robot::RobotModelPtr& model, const scene::ScenePtr& scene,
+                                            double margin, const Eigen::VectorXd& start,
+                                            const std::string& group_name, const std::vector<int>& hand_idx,
+                                            const synergy::SynergyBox& box) {
+  collision::CollisionParams p;
+  p.planning_margin = margin;
+  p.validation_margin = std::min(p.validation_margin, margin);
+  const auto world = collision::CollisionWorld::Build(model, scene, p);
+  planning::GroupChecker gc(world, group_name, start, 0.02);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::VectorXd q0 = model->GetGroupValues(model->FindGroup(group_name), start);
+  int uniform = 0, boxed = 0;
+  for (int k = 0; k < 1000; ++k) {
+    Eigen::VectorXd a = q0, b = q0;
+    const Eigen::VectorXd h = box.Sample(rng);
+    for (std::size_t i = 0; i < hand_idx.size(); ++i) {
+      const int j = hand_idx[i];
+      a[j] = gc.lower()[j] + u(rng) * (gc.upper()[j] - gc.lower()[j]);
+      b[j] = std::clamp(h[static_cast<Eigen::Index>(i)], gc.lower()[j], gc.upper()[j]);
+    }
+    uniform += gc.IsValid(a) ? 1 : 0;
+    boxed += gc.IsValid(b) ? 1 : 0;
+  }
+  return {uniform / 1000.0, boxed / 1000.0};
+}
+
+Experiment Table53(Madar& m, const Options& opt, planning::ThreadPool& pool) {
+  const Clock::time_point t0 = Clock::now();
+  const std::string group_name = "right_hand_arm";
+  const tasks::Task task = tasks::LoadTask(m.robots + "/madar/tasks/bookshelf_grasp.json");
+  // The planning margin of this experiment: 5 mm instead of the default 1 cm (docs/experiments.md).
+  // The Allegro's adjacent fingers lie closer than 1 cm to each other in most human hand postures
+  // (the grasp models' own among them), so at 1 cm the hand's free space is a small fraction of its
+  // limits and no planner solved this task within 10 s. Between two checked states (0.02 rad) a
+  // finger point moves at most about 2 mm relative to the other fingers; every returned path is
+  // validated afterwards at the validation margin (2 mm), all pairs, every 0.01 rad.
+  collision::CollisionParams cparams;
+  cparams.planning_margin = kBookshelfPlanningMargin;
+  const scene::ScenePtr shelf_scene = scene::Scene::Load(task.scene_path);
+  const auto world = collision::CollisionWorld::Build(m.model, shelf_scene, cparams);
+  const robot::Group& group = m.model->FindGroup(group_name);
+  const robot::Group& hand = m.model->FindGroup("right_hand");
+  std::vector<int> hand_idx;
+  for (int v : hand.variables)
+    hand_idx.push_back(static_cast<int>(std::find(group.variables.begin(), group.variables.end(), v) -
+                                        group.variables.begin()));
+  const auto pregrasp = m.Box("grasp_pregrasp");
+  std::vector<std::shared_ptr<const synergy::SynergyBox>> families;
+  std::string ks;
+  for (int f = 1; f <= tasks::kGraspFamilyCount; ++f) {
+    families.push_back(m.Box("grasp_family" + std::to_string(f)));
+    ks += (f > 1 ? ", " : "") + std::to_string(families.back()->dimension());
+  }
+  std::vector<const synergy::SynergyBasis*> hand_parts = {&m.Model("grasp_pregrasp").zero_order->basis};
+  for (int f = 1; f <= tasks::kGraspFamilyCount; ++f)
+    hand_parts.push_back(&m.Model("grasp_family" + std::to_string(f)).zero_order->basis);
+  const ConstantFirstOrderField h_reference(PooledHandBasis(hand_parts));
+  const GraspPostures postures = MapGraspPostures(m.model, task, m.home);
+  planning::MotionPlanner planner(world, pool);
+
+  Experiment e;
+  e.name = "table5_3";
+  e.title = "Table 5.3 — the hand-arm multi-goal planner on the bookshelf (Section 5.2.4, Fig 5.9)";
+  e.date = UtcNow();
+  e.runs_per_planner = opt.Runs(5, 1);
+  e.time_limit_s = opt.Limit(100.0, 2.0);
+  e.seed = 5300;
+  e.setup =
+      "Task `bookshelf_grasp`: MADAR at home in front of the bookshelf, the base drawn per run within the "
+      "task's ranges (x 0.10-0.20 m, y ±0.05 m, yaw ±0.1 rad: \"lightly modifying at random the pose of the "
+      "robot base\"), the right hand to grasp the cylinder on the third shelf with one of the task's 8 "
+      "grasps "
+      "(4 families). Group `right_hand_arm` (UR5 + Allegro, 22 coordinates). Goals (Alg 14 lines 3-6): per "
+      "grasp the flange pose from the task's grasp frame, closed-form IK (the nearest of 2 solutions whose "
+      "hand is free), the hand on its closing motion from the open pre-grasp hand to the grasp type's "
+      "posture (the generator's template through the models' hand mapping), kept up to the last 5 % step "
+      "before anything comes within the 1 cm planning margin (the cylinder included: the free-space motion "
+      "ends at contact); the hand backed off along the grasp's approach direction by the least of 0-40 mm (5 "
+      "mm "
+      "steps) that frees the open hand. Planning margin 5 mm (not 1 cm: see the findings), paths validated "
+      "at "
+      "2 mm. Boxes: pre-grasp B_k of grasp_pregrasp (k = " +
+      std::to_string(pregrasp->dimension()) + "), family B_k of grasp_family1..4 (k = " + ks +
+      "); (c) associates each family with another family's box (a random derangement per run). (a) is "
+      "OMPL's RRTConnect through the query procedure (the goal list: each instance races one start-goal "
+      "pair); (a') the hand-arm planner without boxes (multi-goal, the less greedy connection). Every "
+      "configuration: the same world and checker, 10 instances on the 2-thread pool, first success wins, "
+      "ε = 1 rad, motion resolution 0.02 rad. Length Σ|Δq| over the 22 coordinates (rad, unweighted); H "
+      "(Eq 3.34) of the hand coordinates against the pooled postural synergies of the five grasp models as a "
+      "zero-mean velocity basis (the thesis's reference, recordings of free finger movements, does not exist "
+      "here).";
+  e.columns = {Prop::kQueryTime, Prop::kSearchTime,      Prop::kIterations,
+               Prop::kTreeNodes, Prop::kCollisionChecks, Prop::kValidMotionRate,
+               Prop::kLength,    Prop::kHumanLikeness,   Prop::kValidQueries};
+  e.baseline = 0;
+  auto thesis = [](double success, double time, double iterations, double checks, double valid, double length,
+                   double h) -> ThesisFigures {
+    return {{Prop::kSolved, success},        {Prop::kTime, time},
+            {Prop::kIterations, iterations}, {Prop::kCollisionChecks, checks},
+            {Prop::kValidMotionRate, valid}, {Prop::kLength, length},
+            {Prop::kHumanLikeness, h}};
+  };
+  e.planners.push_back({"geometric_RRTConnect",
+                        "(a) RRTConnect, no synergies",
+                        {},
+                        {},
+                        thesis(0.97, 51.80, 1834, 32231, 0.683, 14.18, 0.736),
+                        ""});
+  e.planners.push_back({"geometric_HandArm_proper",
+                        "(b) hand-arm planner, proper grasp synergies",
+                        {},
+                        {},
+                        thesis(1.0, 6.21, 274, 10649, 0.800, 7.79, 0.831),
+                        ""});
+  e.planners.push_back({"geometric_HandArm_mismatched",
+                        "(c) hand-arm planner, mismatched grasp synergies",
+                        {},
+                        {},
+                        thesis(1.0, 11.79, 484, 13667, 0.753, 8.35, 0.819),
+                        ""});
+  e.planners.push_back({"geometric_HandArm_no_boxes",
+                        "(a') hand-arm planner without synergies (not in the thesis)",
+                        {},
+                        {},
+                        {},
+                        ""});
+  collision::CollisionChecker validator(world);
+  int validated = 0, invalid_paths = 0;
+  tasks::TaskRng rng(e.seed);
+  std::mt19937_64 perm_rng(e.seed);
+  std::vector<double> closure;
+  int goals_total = 0;
+  for (int run = 0; run < e.runs_per_planner; ++run) {
+    const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
+    const Clock::time_point ts = Clock::now();
+    const tasks::TaskPoses poses = tasks::SampleTaskPoses(task, rng);
+    const BookshelfRun b = BookshelfGoals(m.model, world, task, poses, postures, group_name);
+    const double sampling = Since(ts);
+    goals_total += static_cast<int>(b.goals.configurations.size());
+    closure.insert(closure.end(), b.closure.begin(), b.closure.end());
+    if (run == 0) {
+      std::ostringstream f;
+      f << "Goals of the first run: " << b.goals.configurations.size() << " of " << task.grasps.size()
+        << " grasps valid (";
+      for (std::size_t i = 0; i < b.names.size(); ++i)
+        f << (i ? ", " : "") << b.names[i] << " closed " << Num3(100 * b.closure[i]) << " %, backed off "
+          << Num3(1e3 * b.backoff[i]) << " mm";
+      f << ")";
+      for (const std::string& r : b.goals.rejected) f << "; rejected " << r << " at the grasp";
+      f << ". Goal construction (IK, closing motion) took " << Num3(sampling * 1e3)
+        << " ms, counted as sampling.";
+      e.findings.push_back(f.str());
+      std::ostringstream free;
+      free << "Free hand postures (right arm at the start, 1000 draws; uniform within the limits / from the "
+              "pre-grasp B_k): ";
+      for (double margin : {0.01, kBookshelfPlanningMargin, 0.002}) {
+        const auto [fu, fb] =
+            FreeHandFractions(m.model, shelf_scene, margin, b.start, group_name, hand_idx, *pregrasp);
+        free << (margin == 0.01 ? "" : "; ") << Num3(margin * 1e3) << " mm margin " << Num3(100 * fu)
+             << " % / " << Num3(100 * fb) << " %";
+      }
+      free << ". At the default 1 cm the finger-finger pairs reject most postures and no planner solved the "
+              "task within 10 s (docs/experiments.md); this experiment plans at " +
+                  Num3(kBookshelfPlanningMargin * 1e3) + " mm.";
+      e.findings.push_back(free.str());
+    }
+    std::vector<int> derangement = {1, 2, 3, 4};
+    do {
+      std::shuffle(derangement.begin(), derangement.end(), perm_rng);
+    } while (derangement[0] == 1 || derangement[1] == 2 || derangement[2] == 3 || derangement[3] == 4);
+    for (std::size_t c = 0; c < e.planners.size(); ++c) {
+      PlannerRecord& p = e.planners[c];
+      planning::PlanningRequest q;
+      q.group = group_name;
+      q.start_state = b.start;
+      q.goal = planning::ConfigurationSet::List(b.goals.configurations);
+      q.planner = c == 0 ? planning::kRrtConnect : planning::kHandArm;
+      q.allowed_time = e.time_limit_s;
+      q.seed = seed;
+      q.params.instances = 10;
+      q.params.range = 1.0;
+      q.params.query.num_sampled_queries = 100;
+      q.hand_arm.hand_group = "right_hand";
+      q.hand_arm.goal_families = b.goals.families;
+      if (c == 1 || c == 2) {
+        q.hand_arm.pregrasp_box = pregrasp;
+        for (int f = 1; f <= tasks::kGraspFamilyCount; ++f) {
+          const int use = c == 2 ? derangement[static_cast<std::size_t>(f - 1)] : f;
+          q.hand_arm.family_boxes.push_back(families[static_cast<std::size_t>(use - 1)]);
+        }
+      }
+      if (run == 0) {
+        p.settings = RequestSettings(q, c == 1   ? "grasp_pregrasp + grasp_family1..4"
+                                        : c == 2 ? "grasp_pregrasp + grasp_family1..4, deranged"
+                                                 : "none");
+      }
+      if (b.goals.configurations.empty()) {
+        RunRecord r;
+        r[Prop::kTime] = sampling;
+        r[Prop::kSolved] = 0;
+        r[Prop::kStatus] = static_cast<double>(static_cast<int>(planning::PlanningStatus::kInvalidGoal));
+        r[Prop::kSamplingTime] = sampling;
+        p.runs.push_back(r);
+        continue;
+      }
+      const planning::PlanningResult res = planner.Plan(q);
+      RunRecord r = Record(res, sampling, nullptr);
+      bool valid_path = res.status == planning::PlanningStatus::kSolved && res.path.size() >= 2;
+      if (valid_path) {  // the path at the validation margin, all pairs, every 0.01 rad
+        collision::MotionParams mp;
+        mp.max_step_rad = 0.01;
+        mp.check_start = true;
+        Eigen::VectorXd from = b.start, to = b.start;
+        for (std::size_t k = 0; k + 1 < res.path.size() && valid_path; ++k) {
+          m.model->SetGroupValues(group, res.path[k], from);
+          m.model->SetGroupValues(group, res.path[k + 1], to);
+          valid_path =
+              validator.CheckMotion(from, to, *world->AllPairs(), collision::Margin::kValidation, mp).valid;
+        }
+        ++validated;
+        if (!valid_path) {
+          ++invalid_paths;
+          r[Prop::kSolved] = 0;
+          r[Prop::kStatus] = static_cast<double>(static_cast<int>(planning::PlanningStatus::kNotSolved));
+        }
+      }
+      if (valid_path) {
+        std::vector<Eigen::VectorXd> hand_path;
+        for (const Eigen::VectorXd& x : res.path) {
+          Eigen::VectorXd hq(static_cast<Eigen::Index>(hand_idx.size()));
+          for (std::size_t h = 0; h < hand_idx.size(); ++h) hq[static_cast<Eigen::Index>(h)] = x[hand_idx[h]];
+          hand_path.push_back(hq);
+        }
+        if (JointMotion(hand_path) > 0)
+          r[Prop::kHumanLikeness] = synergy::HumanLikeness(h_reference, hand_path);
+      } else if (p.note.empty()) {
+        p.note = "first failure (run " + std::to_string(run) + "): " + planning::ToString(res.status) +
+                 " — " + res.message;
+      }
+      p.runs.push_back(r);
+    }
+  }
+  e.findings.push_back("Validation: " + std::to_string(validated) +
+                       " returned paths checked at the 2 mm validation "
+                       "margin (all pairs, every 0.01 rad), " +
+                       std::to_string(invalid_paths) + " failed (counted as unsolved).");
+  if (!closure.empty()) {
+    e.findings.push_back("Over all runs: " + Num3(static_cast<double>(goals_total) / e.runs_per_planner) +
+                         " valid grasp goals per run, the hands closed " +
+                         Num3(100 * Quantile(closure, 0.5)) +
+                         " % of the way (median) before the planning margin.");
+  }
+  const Summary ta = Summarise(e.planners[0], Prop::kTime, false),
+                tb = Summarise(e.planners[1], Prop::kTime, false),
+                tc = Summarise(e.planners[2], Prop::kTime, false);
+  const Summary ca = Summarise(e.planners[0], Prop::kCollisionChecks, true),
+                cb = Summarise(e.planners[1], Prop::kCollisionChecks, true);
+  const Summary ha = Summarise(e.planners[0], Prop::kHumanLikeness, true),
+                hb = Summarise(e.planners[1], Prop::kHumanLikeness, true);
+  const double sa = SuccessRate(e.planners[0]), sb = SuccessRate(e.planners[1]),
+               sc = SuccessRate(e.planners[2]);
+  auto verdict = [](bool held) { return held ? std::string("held") : std::string("NOT held"); };
+  e.findings.push_back("Direction (thesis: proper synergies faster than none, 6.2 s vs 51.8 s): success " +
+                       Num3(100 * sb) + " % vs " + Num3(100 * sa) + " %, median " + Num3(tb.median * 1e3) +
+                       " ms vs " + Num3(ta.median * 1e3) + " ms — " +
+                       verdict(sb >= sa && tb.median < ta.median) + "; mean collision checks " +
+                       Num3(cb.mean) + " vs " + Num3(ca.mean) + " — " + verdict(cb.mean < ca.mean) + ".");
+  e.findings.push_back("Direction (thesis: mismatched synergies between proper and none, 11.8 s): median " +
+                       Num3(tc.median * 1e3) + " ms, success " + Num3(100 * sc) + " % — " +
+                       verdict(tc.median >= tb.median && tc.median < ta.median) + ".");
+  e.findings.push_back("Direction (thesis: synergies give a higher H, 83.1 % vs 73.6 %): H " + Num3(hb.mean) +
+                       " vs " + Num3(ha.mean) + " — " + verdict(hb.mean > ha.mean) + ".");
+  e.total_seconds = Since(t0);
+  return e;
+}
+
 // ---- driver -----------------------------------------------------------------------------------
 
 struct Suite {
@@ -1489,7 +1931,7 @@ int RunThesis(const std::vector<std::string>& args, const std::set<std::string>&
     } else {
       std::fprintf(stderr,
                    "usage: synergos-bench thesis [--robots DIR] [--out DIR] [--runs N] [--full] [--smoke] "
-                   "[--only table4_2,table4_5,table4_6,table4_8,table4_9,table4_10,table5_1]\n");
+                   "[--only table4_2,table4_5,table4_6,table4_8,table4_9,table4_10,table5_1,table5_3]\n");
       return 2;
     }
   }
@@ -1529,13 +1971,8 @@ int RunThesis(const std::vector<std::string>& args, const std::set<std::string>&
     for (int which = 1; which <= 3; ++which) s.Emit(Table410Case(need_madar(), opt, pool, which));
   });
   s.Run("table5_1", [&] { s.Emit(Table51(opt, pool)); });
-  s.report << "## Not run\n\n";
-  s.report
-      << "- Table 5.3 (hand-arm planner with proper, mismatched and no synergies, bookshelf): the grasp "
-         "configurations close the hand on the object, which the checker reports as collisions until "
-         "per-plan "
-         "allowed collisions exist; the closed postures also collide between fingers at the planning margin "
-         "(docs/planning.md, Chapter 5 limits).\n";
+  s.Run("table5_3", [&] { s.Emit(Table53(need_madar(), opt, pool)); });
+  if (!s.skipped.empty()) s.report << "## Not run\n\n";
   for (const std::string& sk : s.skipped) s.report << "- failed: " << sk << "\n";
   s.report << "\nTotal: " << Num3(Since(t0)) << " s.\n";
   s.report.close();
@@ -1569,6 +2006,9 @@ int RunT410(const std::vector<std::string>& args) {
 int RunT51(const std::vector<std::string>& args) {
   return RunThesis(args, {"table5_1"});
 }
+int RunT53(const std::vector<std::string>& args) {
+  return RunThesis(args, {"table5_3"});
+}
 
 }  // namespace
 
@@ -1584,5 +2024,7 @@ SYNERGOS_BENCH_SUITE("table4_9", "thesis Table 4.9: FOS planners on the four-reg
 SYNERGOS_BENCH_SUITE("table4_10", "thesis Table 4.10: FOS planners on MADAR's arms (Assembly, Bottle)",
                      RunT410);
 SYNERGOS_BENCH_SUITE("table5_1", "thesis Table 5.1: approach planner vs RRTConnect (base + arms)", RunT51);
+SYNERGOS_BENCH_SUITE("table5_3",
+                     "thesis Table 5.3: hand-arm planner with proper, mismatched and no synergies", RunT53);
 
 }  // namespace synergos::bench
