@@ -32,7 +32,7 @@ target_link_libraries(synergos-bench PRIVATE ${OMPL_LIBRARIES})
 find_package(gRPC CONFIG REQUIRED)
 target_link_libraries(synergos-bench PRIVATE synergos::proto_api gRPC::grpc++)
 target_compile_definitions(synergos-bench PRIVATE SYNERGOSD_PATH="$<TARGET_FILE:synergosd>"
-  SYNERGOS_BENCH_ROBOTS_DIR="${SYNERGOS_ROBOTS_DIR}")
+  SYNERGOS_BENCH_ROBOTS_DIR="${SYNERGOS_ROBOTS_DIR}" SYNERGOS_BENCH_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 add_dependencies(synergos-bench synergosd)
 
 # The thesis harness writes logs that OMPL's own ompl_benchmark_statistics reads (a few seconds).

@@ -5,19 +5,23 @@
 // markdown report <out>/report.md with the thesis's figures beside ours.
 //
 // Usage: synergos-bench thesis [--robots DIR] [--out DIR] [--runs N] [--full] [--smoke]
-//                              [--only NAME[,NAME...]]
+//                              [--only NAME[,NAME...]] [--figures | --no-figures]
 //        synergos-bench table4_2 | table4_5 | table4_6 | table4_8 | table4_9 | table4_10 | table5_1
 //                       | table5_3 [same flags]
 //   default (quick): few runs per configuration, time limits min(thesis, 10 s), anytime planners
 //   (RRT*, HD-RRT*) stopped at 2 s; --full: the thesis's 100 runs and time limits; --smoke: one or
-//   two runs with short caps (the ctest check of the harness).
+//   two runs with short caps (the ctest check of the harness). Figures: <out>/<name>.fig.json beside
+//   the logs, drawn as PNGs by tools/plot_thesis_figures.py after the run (not in smoke mode unless
+//   --figures).
 
+#include <ompl/base/PlannerData.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/objectives/VFUpstreamCriterionOptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <chrono>
@@ -66,6 +70,7 @@
 #include "server/goals.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/experiment_log.h"
+#include "tests/planning/bookshelf_problem.h"
 #include "tests/planning/fos_examples.h"
 #include "tests/planning/planar_arm.h"
 
@@ -88,6 +93,98 @@ std::string Num3(double v) {
   return buf;
 }
 
+// ---- figure data (tools/plot_thesis_figures.py draws the PNGs from <out>/<name>.fig.json) --------
+
+// A minimal JSON writer for the figure data: numbers, strings, arrays of points and polylines.
+class JsonOut {
+ public:
+  JsonOut& Key(const std::string& k) {
+    Sep();
+    s_ << '"' << k << "\":";
+    fresh_ = true;
+    return *this;
+  }
+  JsonOut& Str(const std::string& v) {
+    Sep();
+    s_ << '"';
+    for (char c : v) s_ << (c == '"' || c == '\\' ? "\\" : "") << c;
+    s_ << '"';
+    return *this;
+  }
+  JsonOut& Number(double v) {
+    Sep();
+    if (std::isfinite(v)) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.6g", v);
+      s_ << buf;
+    } else {
+      s_ << "null";
+    }
+    return *this;
+  }
+  JsonOut& Vector(const Eigen::VectorXd& v) {
+    Open('[');
+    for (Eigen::Index i = 0; i < v.size(); ++i) Number(v[i]);
+    return Close(']');
+  }
+  JsonOut& Polyline(const std::vector<Eigen::VectorXd>& path) {
+    Open('[');
+    for (const Eigen::VectorXd& q : path) Vector(q);
+    return Close(']');
+  }
+  JsonOut& Open(char c) {
+    Sep();
+    s_ << c;
+    fresh_ = true;
+    return *this;
+  }
+  JsonOut& Close(char c) {
+    s_ << c;
+    fresh_ = false;
+    return *this;
+  }
+  void Save(const std::string& path) const {
+    std::ofstream f(path);
+    f << s_.str() << "\n";
+  }
+
+ private:
+  void Sep() {
+    if (!fresh_) s_ << ',';
+    fresh_ = false;
+  }
+  std::ostringstream s_;
+  bool fresh_ = true;
+};
+
+// What SolveDirect keeps of a run for the figures: the path and the planner's tree edges.
+struct SolveCapture {
+  bool tree = false;  // also collect the edges
+  std::vector<Eigen::VectorXd> path;
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> edges;
+};
+
+// A 2-D field sampled on an n x n grid of the unit square (cell centres), as JSON arrays.
+void FieldGrid(JsonOut& j, const synergy::VectorField& field, int n) {
+  j.Key("grid").Open('{');
+  Eigen::VectorXd axis(n);
+  for (int i = 0; i < n; ++i) axis[i] = (i + 0.5) / n;
+  j.Key("x").Vector(axis);
+  j.Key("u").Open('[');
+  for (int r = 0; r < n; ++r) {
+    Eigen::VectorXd row(n);
+    for (int c = 0; c < n; ++c) row[c] = field.At(Eigen::Vector2d(axis[c], axis[r]))[0];
+    j.Vector(row);
+  }
+  j.Close(']').Key("v").Open('[');
+  for (int r = 0; r < n; ++r) {
+    Eigen::VectorXd row(n);
+    for (int c = 0; c < n; ++c) row[c] = field.At(Eigen::Vector2d(axis[c], axis[r]))[1];
+    j.Vector(row);
+  }
+  j.Close(']').Close('}');
+}
+
 // ---- options ------------------------------------------------------------------------------
 
 enum class Mode { kQuick, kFull, kSmoke };
@@ -98,6 +195,7 @@ struct Options {
   Mode mode = Mode::kQuick;
   int runs = 0;  // 0: the mode's default
   std::set<std::string> only;
+  bool figures = true;  // draw the PNGs after the run (off in smoke mode unless --figures)
 
   // Runs of an experiment whose quick default is `quick` (full: the thesis's 100, smoke: 1-2).
   int Runs(int quick, int smoke = 1) const {
@@ -596,6 +694,8 @@ Experiment Table45(const Options& opt) {
       "straight motion's 3 (docs/planning.md)";
   e.planners[1].name = "geometric_RRTstar";
   e.planners[1].label = "RRT* (path length)";
+  double best_cost[2] = {kMissing, kMissing};
+  std::vector<Eigen::VectorXd> best_path[2];
   for (int p = 0; p < 2; ++p) {
     const bool hd = p == 0;
     e.planners[static_cast<std::size_t>(p)].settings = {
@@ -662,6 +762,10 @@ Experiment Table45(const Options& opt) {
         r[Prop::kCost] = planning::WeightedCost(measure.PathCost(path), w);
         r[Prop::kUnitCost] = r[Prop::kLength] > 0 ? r[Prop::kCost] / r[Prop::kLength] : kMissing;
         r[Prop::kDemoDistance] = planning::MeanDistanceToDemonstrations(path, demos);
+        if (!(r[Prop::kCost] >= best_cost[p])) {  // Fig 4.8: the lowest-cost solution of each planner
+          best_cost[p] = r[Prop::kCost];
+          best_path[p] = path;
+        }
       }
       e.planners[static_cast<std::size_t>(p)].runs.push_back(r);
     }
@@ -672,6 +776,25 @@ Experiment Table45(const Options& opt) {
       "Direction (thesis: HD-RRT* follows the demonstrations): mean distance to the demonstrations " +
       Num3(d_hd.mean) + " rad (HD-RRT*) vs " + Num3(d_star.mean) + " rad (RRT*) — " +
       (d_hd.mean < d_star.mean ? "held" : "NOT held") + ".");
+  {  // Fig 4.8
+    JsonOut j;
+    j.Open('{').Key("figure").Str("4.8").Key("l1").Number(arm.l1).Key("l2").Number(arm.l2);
+    j.Key("discs").Open('[');
+    for (const auto& d : arm.discs) j.Vector(Eigen::Vector3d(d.centre.x(), d.centre.y(), d.radius));
+    j.Close(']').Key("start").Vector(arm.start).Key("goal").Vector(arm.goal);
+    j.Key("demonstrations").Open('[');
+    for (const auto& d : demos) j.Polyline(d);
+    j.Close(']').Key("paths").Open('{');
+    j.Key("HD-RRT*").Polyline(best_path[0]).Key("RRT* (length)").Polyline(best_path[1]);
+    j.Close('}')
+        .Key("costs")
+        .Open('{')
+        .Key("HD-RRT*")
+        .Number(best_cost[0])
+        .Key("RRT* (length)")
+        .Number(best_cost[1]);
+    j.Close('}').Close('}').Save(opt.out + "/" + e.name + ".fig.json");
+  }
   e.total_seconds = Since(t0);
   return e;
 }
@@ -842,7 +965,7 @@ Experiment Table46(Madar& m, const Options& opt, planning::ThreadPool& pool) {
 // Solves `pdef` until exact or `cap` s (anytime planners: to the cap); U against `field`.
 RunRecord SolveDirect(const ob::SpaceInformationPtr& si, const ob::ProblemDefinitionPtr& pdef,
                       const ob::PlannerPtr& planner, double cap, const synergy::VectorField& field,
-                      bool joint_length) {
+                      bool joint_length, SolveCapture* capture = nullptr) {
   planner->setProblemDefinition(pdef);
   planner->setup();
   planning::CancellationToken token;
@@ -877,6 +1000,23 @@ RunRecord SolveDirect(const ob::SpaceInformationPtr& si, const ob::ProblemDefini
     path.push_back(q);
   }
   r[Prop::kUpstream] = synergy::UpstreamCriterion(field, path);
+  if (capture != nullptr) {
+    capture->path = path;
+    if (capture->tree) {
+      ob::PlannerData data(si);
+      planner->getPlannerData(data);
+      for (unsigned int v = 0; v < data.numVertices(); ++v) {
+        std::vector<unsigned int> out;
+        data.getEdges(v, out);
+        Eigen::VectorXd a(values.size()), b(values.size());
+        values.Get(data.getVertex(v).getState(), a);
+        for (unsigned int w : out) {
+          values.Get(data.getVertex(w).getState(), b);
+          capture->edges.emplace_back(a, b);
+        }
+      }
+    }
+  }
   double length = 0.0;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     length += joint_length ? (path[i + 1] - path[i]).lpNorm<1>() : (path[i + 1] - path[i]).norm();
@@ -952,13 +1092,24 @@ std::vector<Experiment> Table48(const Options& opt) {
         {},
         {},
         ""};
+    // Fig 4.13: the path of least U of each planner over the runs.
+    std::vector<Eigen::VectorXd> min_path[3];
+    double min_u[3] = {kMissing, kMissing, kMissing};
+    auto keep = [&](int planner, const RunRecord& r, const SolveCapture& c) {
+      if (r[Prop::kSolved] > 0.5 && !(r[Prop::kUpstream] >= min_u[planner])) {
+        min_u[planner] = r[Prop::kUpstream];
+        min_path[planner] = c.path;
+      }
+    };
     for (int run = 0; run < e.runs_per_planner; ++run) {
       const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
       {
         const auto u = fx::MakeUnitSquare(fx::FieldStart(), fx::FieldGoal(), seed);
         auto p = std::make_shared<planning::VfRrt>(u.si, field);
         p->setRange(kSquareStep);
-        e.planners[0].runs.push_back(SolveDirect(u.si, u.pdef, p, e.time_limit_s, *field, false));
+        SolveCapture c;
+        e.planners[0].runs.push_back(SolveDirect(u.si, u.pdef, p, e.time_limit_s, *field, false, &c));
+        keep(0, e.planners[0].runs.back(), c);
       }
       {
         const double exploration = unit(param_rng);
@@ -967,14 +1118,30 @@ std::vector<Experiment> Table48(const Options& opt) {
         const auto u = fx::MakeUnitSquare(fx::FieldStart(), fx::FieldGoal(), seed);
         auto p = std::make_shared<planning::VfRrtOriginal>(u.si, field, exploration, lambda, period);
         p->setRange(kSquareStep);
-        e.planners[1].runs.push_back(SolveDirect(u.si, u.pdef, p, e.time_limit_s, *field, false));
+        SolveCapture c;
+        e.planners[1].runs.push_back(SolveDirect(u.si, u.pdef, p, e.time_limit_s, *field, false, &c));
+        keep(1, e.planners[1].runs.back(), c);
       }
       {
         const auto u = fx::MakeUnitSquare(fx::FieldStart(), fx::FieldGoal(), seed);
         auto p = std::make_shared<planning::VfRrtOriginal>(u.si, field);
         p->setRange(kSquareStep);
-        e.planners[2].runs.push_back(SolveDirect(u.si, u.pdef, p, e.time_limit_s, *field, false));
+        SolveCapture c;
+        e.planners[2].runs.push_back(SolveDirect(u.si, u.pdef, p, e.time_limit_s, *field, false, &c));
+        keep(2, e.planners[2].runs.back(), c);
       }
+    }
+    {
+      JsonOut j;
+      j.Open('{').Key("figure").Str("4.13").Key("field").Str(fx::FieldName(which));
+      j.Key("start").Vector(fx::FieldStart()).Key("goal").Vector(fx::FieldGoal());
+      FieldGrid(j, *field, 41);
+      j.Key("paths").Open('[');
+      for (int k = 0; k < 3; ++k) {
+        j.Open('{').Key("label").Str(e.planners[static_cast<std::size_t>(k)].label).Key("U").Number(min_u[k]);
+        j.Key("path").Polyline(min_path[k]).Close('}');
+      }
+      j.Close(']').Close('}').Save(opt.out + "/" + e.name + ".fig.json");
     }
     const double sm = SuccessRate(e.planners[0]), so = SuccessRate(e.planners[1]);
     const Summary tm = Summarise(e.planners[0], Prop::kTime, false),
@@ -1039,6 +1206,7 @@ Experiment Table49(const Options& opt) {
     e.planners.push_back({kFosNames[i], kFosLabels[i], {{"range", "0.05"}}, {}, thesis[i], ""});
   }
   e.planners[2].label = "(c) VF-RRT (modified; the thesis: original, tuned)";
+  SolveCapture first_run[4];
   for (int run = 0; run < e.runs_per_planner; ++run) {
     const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
     for (int i = 0; i < 4; ++i) {
@@ -1046,9 +1214,32 @@ Experiment Table49(const Options& opt) {
       const bool star = i == 3;
       const ob::PlannerPtr p = star ? UpstreamRrtStar(u.si, u.pdef, tree, kSquareStep)
                                     : planning::MakeFirstOrderPlanner(kFosIds[i], u.si, tree, kSquareStep, 0);
+      SolveCapture c;
+      c.tree = run == 0;  // Fig 4.15: the trees and paths of the first run
       e.planners[static_cast<std::size_t>(i)].runs.push_back(
-          SolveDirect(u.si, u.pdef, p, star ? anytime : e.time_limit_s, *tree, false));
+          SolveDirect(u.si, u.pdef, p, star ? anytime : e.time_limit_s, *tree, false, &c));
+      if (run == 0) first_run[i] = std::move(c);
     }
+  }
+  {
+    JsonOut j;
+    j.Open('{')
+        .Key("figure")
+        .Str("4.15")
+        .Key("start")
+        .Vector(fx::RegionStart())
+        .Key("goal")
+        .Vector(fx::RegionGoal());
+    FieldGrid(j, *tree, 15);
+    j.Key("planners").Open('[');
+    for (int i = 0; i < 4; ++i) {
+      j.Open('{').Key("label").Str(e.planners[static_cast<std::size_t>(i)].label);
+      j.Key("path").Polyline(first_run[i].path).Key("edges").Open('[');
+      for (const auto& [a, b] : first_run[i].edges)
+        j.Open('[').Number(a[0]).Number(a[1]).Number(b[0]).Number(b[1]).Close(']');
+      j.Close(']').Close('}');
+    }
+    j.Close(']').Close('}').Save(opt.out + "/" + e.name + ".fig.json");
   }
   FosFindings(e);
   e.total_seconds = Since(t0);
@@ -1401,161 +1592,9 @@ Experiment Table51(const Options& opt, planning::ThreadPool& pool) {
 
 // ---- Table 5.3: the hand-arm multi-goal planner on the bookshelf (Section 5.2.4) ---------------
 
-// H of the hand motions against one basis everywhere. The thesis's reference, recordings of free
-// finger movements, does not exist here, and the grasp models hold zero-order synergies only; the
-// reference is therefore the pooled postural synergies of every hand sample of the 180 grasp
-// demonstrations (the five grasp models' covariances and means pooled), as a velocity basis of zero
-// mean: a hand motion along the main postural synergies is human-like (docs/experiments.md).
-synergy::SynergyBasis PooledHandBasis(const std::vector<const synergy::SynergyBasis*>& parts) {
-  const Eigen::Index n = parts.front()->mean.size();
-  double total = 0;
-  Eigen::VectorXd mean = Eigen::VectorXd::Zero(n);
-  for (const synergy::SynergyBasis* b : parts) {
-    total += b->num_samples;
-    mean += b->num_samples * b->mean;
-  }
-  mean /= total;
-  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n, n);
-  for (const synergy::SynergyBasis* b : parts) {
-    const Eigen::VectorXd d = b->mean - mean;
-    cov += (b->num_samples - 1) * b->covariance + b->num_samples * d * d.transpose();
-  }
-  cov /= total - 1;
-  return synergy::BasisFromCovariance(
-      Eigen::VectorXd::Zero(n), cov, static_cast<int>(total),
-      std::vector<synergy::CoordinateKind>(static_cast<std::size_t>(n), synergy::CoordinateKind::kLinear));
-}
+namespace bookshelf = planning::bookshelf;
 
-class ConstantFirstOrderField : public synergy::FirstOrderField {
- public:
-  explicit ConstantFirstOrderField(synergy::SynergyBasis basis) : basis_(std::move(basis)) {}
-  const synergy::SynergyBasis* BasisAt(const Eigen::VectorXd&) const override { return &basis_; }
-
- private:
-  synergy::SynergyBasis basis_;
-};
-
-// The bookshelf problem of one run: the robot's state (home at the drawn base), the 8 grasp goals
-// (Alg 14 lines 3-6) and why some were rejected.
-struct BookshelfRun {
-  Eigen::VectorXd start;  // full state
-  planning::GraspGoals goals;
-  std::vector<double> closure;  // per goal configuration: fraction of the closing motion kept
-  std::vector<double> backoff;  // per goal configuration: the hand backed off from the grasp, m
-  std::vector<std::string> names;
-};
-
-// The grasps' hand postures on the Allegro: the generator's posture template of each grasp type
-// (docs/generated-demonstrations.md, the postures the grasp models were learned from) and its
-// fully opened pre-grasp hand, both through the hand mapping of the models (core/mapping).
-struct GraspPostures {
-  Eigen::VectorXd open;
-  std::map<std::string, Eigen::VectorXd> closed;  // by grasp type
-};
-
-GraspPostures MapGraspPostures(const robot::RobotModelPtr& model, const tasks::Task& task,
-                               const Eigen::VectorXd& context) {
-  mapping::HandMapper mapper(model, mapping::Side::kRight);
-  auto map = [&](const Eigen::VectorXd& human) {
-    const std::vector<double> h(human.data(), human.data() + human.size());
-    return mapper.Map(h, Eigen::VectorXd(), "hand", &context).q;
-  };
-  GraspPostures p;
-  p.open = map(demo::OpenHandPosture());
-  for (const tasks::Grasp& g : task.grasps) {
-    if (!p.closed.count(g.type)) p.closed[g.type] = map(demo::GraspPostureTemplate(g.type));
-  }
-  return p;
-}
-
-// One run's goals (Alg 14 lines 3-6). Per grasp: the flange pose (object pose · grasp frame ·
-// flange-in-hand) and closed-form IK of the right arm (GraspGoalConfigurations, every solution,
-// nearest to the start first); the hand on its closing motion from the open pre-grasp hand to the
-// grasp type's posture, kept up to the last posture (steps of 5 % of the motion) before anything
-// comes within the planning margin. The grasps touch the cylinder (the palm of a wrap lies on it),
-// so a contact grasp is always inside the 1 cm margin: the goal is the grasp's pre-contact
-// configuration, the hand backed off along the grasp's approach direction (its pre-grasp offset) by
-// the least of 0, 5, ..., 40 mm that leaves the open hand free; the last centimetres and the
-// closing under contact are the grasp controller's. A grasp with no such configuration is rejected
-// (line 5).
-BookshelfRun BookshelfGoals(const robot::RobotModelPtr& model, const collision::CollisionWorldPtr& world,
-                            const tasks::Task& task, const tasks::TaskPoses& poses,
-                            const GraspPostures& postures, const std::string& group_name) {
-  BookshelfRun run;
-  run.start = model->HomeState();
-  const Eigen::Isometry3d& base = poses.start.base_world;
-  run.start[model->FindVariable("base_x_joint")] = base.translation().x();
-  run.start[model->FindVariable("base_y_joint")] = base.translation().y();
-  run.start[model->FindVariable("base_yaw_joint")] = std::atan2(base.linear()(1, 0), base.linear()(0, 0));
-  const robot::Group& group = model->FindGroup(group_name);
-  const robot::Group& hand = model->FindGroup("right_hand");
-  std::vector<int> hand_idx;
-  for (int v : hand.variables)
-    hand_idx.push_back(static_cast<int>(std::find(group.variables.begin(), group.variables.end(), v) -
-                                        group.variables.begin()));
-  planning::GroupChecker checker(world, group_name, run.start, 0.02);
-  collision::CollisionChecker contacts(world);
-  const Eigen::Isometry3d flange_in_hand = tasks::MadarFlangeInHand();
-  auto with_hand = [&](Eigen::VectorXd q, const Eigen::VectorXd& closed, double s) {
-    for (std::size_t h = 0; h < hand_idx.size(); ++h) {
-      const auto i = static_cast<Eigen::Index>(h);
-      q[hand_idx[h]] = postures.open[i] + s * (closed[i] - postures.open[i]);
-    }
-    return q;
-  };
-  for (const tasks::Grasp& g : task.grasps) {
-    const Eigen::Isometry3d hand_world = poses.goal.objects.at(g.object) * g.hand_in_object;
-    const Eigen::Vector3d away = g.pregrasp_offset.norm() > 0
-                                     ? Eigen::Vector3d(hand_world.linear() * g.pregrasp_offset.normalized())
-                                     : Eigen::Vector3d(-hand_world.linear().col(0));
-    const Eigen::VectorXd& closed = postures.closed.at(g.type);
-    bool found = false;
-    std::string why;
-    for (int back = 0; back <= 8 && !found; ++back) {
-      planning::GraspTarget t;
-      t.name = g.name;
-      t.family = g.family;
-      Eigen::Isometry3d h = hand_world;
-      h.translation() += 0.005 * back * away;
-      t.flange_world = h * flange_in_hand;
-      t.hand = closed;
-      const planning::GraspGoals ik =
-          planning::GraspGoalConfigurations(model, group_name, "right_arm", "right_hand", run.start, {t}, 8);
-      if (ik.configurations.empty() && back == 0)
-        why = ik.rejected.empty() ? "no IK solution" : ik.rejected.front();
-      for (const Eigen::VectorXd& q : ik.configurations) {
-        double kept = -1.0;
-        for (int step = 0; step <= 20; ++step) {
-          if (!checker.IsValid(with_hand(q, closed, step / 20.0))) break;
-          kept = step / 20.0;
-        }
-        if (kept < 0) {
-          if (back == 0 && why.empty()) {  // what the nearest solution's open hand touches at the grasp
-            Eigen::VectorXd full = run.start;
-            model->SetGroupValues(group, with_hand(q, closed, 0.0), full);
-            for (const collision::Contact& k :
-                 contacts.Contacts(full, *world->AllPairs(), collision::Margin::kPlanning)) {
-              if (why.size() < 160) why += (why.empty() ? "" : ", ") + k.body_a + "–" + k.body_b;
-            }
-          }
-          continue;
-        }
-        run.goals.configurations.push_back(with_hand(q, closed, kept));
-        run.goals.families.push_back(g.family);
-        run.goals.target.push_back(static_cast<int>(run.names.size()));
-        run.closure.push_back(kept);
-        run.backoff.push_back(0.005 * back);
-        run.names.push_back(g.name);
-        found = true;
-        break;
-      }
-    }
-    if (!found) run.goals.rejected.push_back(g.name + " (" + why + ")");
-  }
-  return run;
-}
-
-constexpr double kBookshelfPlanningMargin = 0.005;
+constexpr double kBookshelfPlanningMargin = bookshelf::kPlanningMargin;
 
 // Fractions of hand postures free at `margin` (the right arm at the start, 1000 draws each):
 // uniform within the hand's limits, and from the pre-grasp B_k (clamped to the limits).
@@ -1590,22 +1629,14 @@ Experiment Table53(Madar& m, const Options& opt, planning::ThreadPool& pool) {
   const Clock::time_point t0 = Clock::now();
   const std::string group_name = "right_hand_arm";
   const tasks::Task task = tasks::LoadTask(m.robots + "/madar/tasks/bookshelf_grasp.json");
-  // The planning margin of this experiment: 5 mm instead of the default 1 cm (docs/experiments.md).
-  // The Allegro's adjacent fingers lie closer than 1 cm to each other in most human hand postures
-  // (the grasp models' own among them), so at 1 cm the hand's free space is a small fraction of its
-  // limits and no planner solved this task within 10 s. Between two checked states (0.02 rad) a
-  // finger point moves at most about 2 mm relative to the other fingers; every returned path is
-  // validated afterwards at the validation margin (2 mm), all pairs, every 0.01 rad.
+  // The planning margin of this experiment: 5 mm, not the default 1 cm (bookshelf::kPlanningMargin,
+  // docs/experiments.md); every returned path is validated at the 2 mm validation margin below.
   collision::CollisionParams cparams;
   cparams.planning_margin = kBookshelfPlanningMargin;
   const scene::ScenePtr shelf_scene = scene::Scene::Load(task.scene_path);
   const auto world = collision::CollisionWorld::Build(m.model, shelf_scene, cparams);
   const robot::Group& group = m.model->FindGroup(group_name);
-  const robot::Group& hand = m.model->FindGroup("right_hand");
-  std::vector<int> hand_idx;
-  for (int v : hand.variables)
-    hand_idx.push_back(static_cast<int>(std::find(group.variables.begin(), group.variables.end(), v) -
-                                        group.variables.begin()));
+  const std::vector<int> hand_idx = bookshelf::IndicesIn(*m.model, group_name, "right_hand");
   const auto pregrasp = m.Box("grasp_pregrasp");
   std::vector<std::shared_ptr<const synergy::SynergyBox>> families;
   std::string ks;
@@ -1616,8 +1647,8 @@ Experiment Table53(Madar& m, const Options& opt, planning::ThreadPool& pool) {
   std::vector<const synergy::SynergyBasis*> hand_parts = {&m.Model("grasp_pregrasp").zero_order->basis};
   for (int f = 1; f <= tasks::kGraspFamilyCount; ++f)
     hand_parts.push_back(&m.Model("grasp_family" + std::to_string(f)).zero_order->basis);
-  const ConstantFirstOrderField h_reference(PooledHandBasis(hand_parts));
-  const GraspPostures postures = MapGraspPostures(m.model, task, m.home);
+  const bookshelf::ConstantFirstOrderField h_reference(bookshelf::PooledHandBasis(hand_parts));
+  const bookshelf::GraspPostures postures = bookshelf::MapGraspPostures(m.model, task, m.home);
   planning::MotionPlanner planner(world, pool);
 
   Experiment e;
@@ -1633,15 +1664,15 @@ Experiment Table53(Madar& m, const Options& opt, planning::ThreadPool& pool) {
       "robot base\"), the right hand to grasp the cylinder on the third shelf with one of the task's 8 "
       "grasps "
       "(4 families). Group `right_hand_arm` (UR5 + Allegro, 22 coordinates). Goals (Alg 14 lines 3-6): per "
-      "grasp the flange pose from the task's grasp frame, closed-form IK (the nearest of 2 solutions whose "
-      "hand is free), the hand on its closing motion from the open pre-grasp hand to the grasp type's "
-      "posture (the generator's template through the models' hand mapping), kept up to the last 5 % step "
-      "before anything comes within the 1 cm planning margin (the cylinder included: the free-space motion "
-      "ends at contact); the hand backed off along the grasp's approach direction by the least of 0-40 mm (5 "
-      "mm "
-      "steps) that frees the open hand. Planning margin 5 mm (not 1 cm: see the findings), paths validated "
-      "at "
-      "2 mm. Boxes: pre-grasp B_k of grasp_pregrasp (k = " +
+      "grasp the flange pose from the task's grasp frame, closed-form IK (the nearest of the up to 8 "
+      "solutions whose hand is free), the hand on its closing motion from the open pre-grasp hand to the "
+      "grasp type's posture (the generator's template through the models' hand mapping), kept up to the "
+      "last 5 % step before anything comes within the planning margin (the cylinder included: the "
+      "free-space motion ends at contact; the closing under contact is the hand controller's), and the "
+      "hand backed off along the grasp's approach direction by the least of 0-40 mm (5 mm steps) that "
+      "frees the open hand. Planning margin 5 mm, not the default 1 cm (see the findings); every returned "
+      "path validated at the 2 mm validation margin. "
+      "Boxes: pre-grasp B_k of grasp_pregrasp (k = " +
       std::to_string(pregrasp->dimension()) + "), family B_k of grasp_family1..4 (k = " + ks +
       "); (c) associates each family with another family's box (a random derangement per run). (a) is "
       "OMPL's RRTConnect through the query procedure (the goal list: each instance races one start-goal "
@@ -1696,7 +1727,8 @@ Experiment Table53(Madar& m, const Options& opt, planning::ThreadPool& pool) {
     const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
     const Clock::time_point ts = Clock::now();
     const tasks::TaskPoses poses = tasks::SampleTaskPoses(task, rng);
-    const BookshelfRun b = BookshelfGoals(m.model, world, task, poses, postures, group_name);
+    const bookshelf::BookshelfRun b =
+        bookshelf::BookshelfGoals(m.model, world, task, poses, postures, group_name);
     const double sampling = Since(ts);
     goals_total += static_cast<int>(b.goals.configurations.size());
     closure.insert(closure.end(), b.closure.begin(), b.closure.end());
@@ -1832,6 +1864,28 @@ Experiment Table53(Madar& m, const Options& opt, planning::ThreadPool& pool) {
                        verdict(tc.median >= tb.median && tc.median < ta.median) + ".");
   e.findings.push_back("Direction (thesis: synergies give a higher H, 83.1 % vs 73.6 %): H " + Num3(hb.mean) +
                        " vs " + Num3(ha.mean) + " — " + verdict(hb.mean > ha.mean) + ".");
+  {  // the figure of Table 5.3: ours beside the thesis's, per configuration
+    JsonOut j;
+    j.Open('{').Key("figure").Str("table5_3").Key("planners").Open('[');
+    const Prop props[] = {Prop::kSolved,          Prop::kTime,   Prop::kCollisionChecks,
+                          Prop::kValidMotionRate, Prop::kLength, Prop::kHumanLikeness};
+    for (const PlannerRecord& p : e.planners) {
+      j.Open('{').Key("label").Str(p.label).Key("ours").Open('{');
+      for (Prop prop : props) {
+        const double v = prop == Prop::kSolved ? SuccessRate(p)
+                         : prop == Prop::kTime ? Summarise(p, prop, false).median
+                                               : Summarise(p, prop, true).mean;
+        j.Key(Info(prop).name).Number(v);
+      }
+      j.Close('}').Key("thesis").Open('{');
+      for (Prop prop : props) {
+        const auto it = p.thesis.find(prop);
+        j.Key(Info(prop).name).Number(it == p.thesis.end() ? kMissing : it->second);
+      }
+      j.Close('}').Close('}');
+    }
+    j.Close(']').Close('}').Save(opt.out + "/" + e.name + ".fig.json");
+  }
   e.total_seconds = Since(t0);
   return e;
 }
@@ -1902,10 +1956,32 @@ void WriteTargets(Suite& s) {
   out << "\n";
 }
 
+// The PNGs of the figures (tools/plot_thesis_figures.py, Debian's python3-matplotlib) from the
+// <name>.fig.json files beside the logs. Never fails the run: a missing Python or matplotlib is
+// reported and the data stays for a later `python3 tools/plot_thesis_figures.py OUT`.
+void DrawFigures(const std::string& out) {
+  const std::string python = "/usr/bin/python3";
+  const std::string script = std::string(SYNERGOS_BENCH_TOOLS_DIR) + "/plot_thesis_figures.py";
+  if (!std::filesystem::exists(python) || !std::filesystem::exists(script)) {
+    std::printf("figures not drawn: %s or %s is missing (the data is in %s/*.fig.json)\n", python.c_str(),
+                script.c_str(), out.c_str());
+    return;
+  }
+  const std::string command = python + " '" + script + "' '" + out + "'";
+  const int status = std::system(command.c_str());
+  if (status != 0) {
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::printf("figures not drawn (%s exited with %d); the data is in %s/*.fig.json\n", script.c_str(), code,
+                out.c_str());
+  }
+  std::fflush(stdout);
+}
+
 int RunThesis(const std::vector<std::string>& args, const std::set<std::string>& preset) {
   Suite s;
   Options& opt = s.opt;
   if (const char* env = std::getenv("SYNERGOS_ROBOTS_DIR")) opt.robots = env;
+  bool figures_set = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
@@ -1922,6 +1998,13 @@ int RunThesis(const std::vector<std::string>& args, const std::set<std::string>&
       opt.mode = Mode::kFull;
     } else if (a == "--smoke") {
       opt.mode = Mode::kSmoke;
+      if (!figures_set) opt.figures = false;
+    } else if (a == "--figures") {
+      opt.figures = true;
+      figures_set = true;
+    } else if (a == "--no-figures") {
+      opt.figures = false;
+      figures_set = true;
     } else if (a == "--only") {
       std::stringstream list(value());
       std::string item;
@@ -1931,6 +2014,8 @@ int RunThesis(const std::vector<std::string>& args, const std::set<std::string>&
     } else {
       std::fprintf(stderr,
                    "usage: synergos-bench thesis [--robots DIR] [--out DIR] [--runs N] [--full] [--smoke] "
+                   "[--figures | "
+                   "--no-figures] "
                    "[--only table4_2,table4_5,table4_6,table4_8,table4_9,table4_10,table5_1,table5_3]\n");
       return 2;
     }
@@ -1977,6 +2062,7 @@ int RunThesis(const std::vector<std::string>& args, const std::set<std::string>&
   s.report << "\nTotal: " << Num3(Since(t0)) << " s.\n";
   s.report.close();
   Metric("thesis_total_seconds", Since(t0), "s");
+  if (opt.figures) DrawFigures(opt.out);
   std::printf("report: %s/report.md\n", opt.out.c_str());
   for (const std::string& w : s.written) std::printf("log: %s\n", w.c_str());
   return s.errors == 0 ? 0 : 1;

@@ -12,3 +12,9 @@ target_include_directories(fos_planners_test SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS}
 synergos_test(NAME chapter5_planners_test SOURCES chapter5_planners_test.cc
   DEPS synergos::planning synergos::scene ${OMPL_LIBRARIES} Threads::Threads)
 target_include_directories(chapter5_planners_test SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+# The hand-arm planner on the bookshelf task of Section 5.2.4 with the real grasp models: task file,
+# model files, the grasp postures of the demonstration generator and the hand mapping.
+synergos_test(NAME hand_arm_bookshelf_test SOURCES hand_arm_bookshelf_test.cc
+  DEPS synergos::planning synergos::scene synergos::tasks synergos::synergy_storage synergos::mapping
+       synergos::demo_generator ${OMPL_LIBRARIES} Threads::Threads)
+target_include_directories(hand_arm_bookshelf_test SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
