@@ -23,6 +23,8 @@ target_link_libraries(synergos-bench PRIVATE synergos::planning)
 target_link_libraries(synergos-bench PRIVATE synergos::trajectory)
 # bench_thesis: task files, model files and the task-set sampling of the server (server/goals.h).
 target_link_libraries(synergos-bench PRIVATE synergos::tasks synergos::synergy_storage synergos::server)
+# bench_thesis Table 5.3: the grasp types' hand postures of the demonstration generator.
+target_link_libraries(synergos-bench PRIVATE synergos::demo_generator)
 # bench_hd drives OMPL directly (the planar arm of Fig 4.8).
 target_include_directories(synergos-bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(synergos-bench PRIVATE ${OMPL_LIBRARIES})
@@ -30,7 +32,7 @@ target_link_libraries(synergos-bench PRIVATE ${OMPL_LIBRARIES})
 find_package(gRPC CONFIG REQUIRED)
 target_link_libraries(synergos-bench PRIVATE synergos::proto_api gRPC::grpc++)
 target_compile_definitions(synergos-bench PRIVATE SYNERGOSD_PATH="$<TARGET_FILE:synergosd>"
-  SYNERGOS_BENCH_ROBOTS_DIR="${SYNERGOS_ROBOTS_DIR}")
+  SYNERGOS_BENCH_ROBOTS_DIR="${SYNERGOS_ROBOTS_DIR}" SYNERGOS_BENCH_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 add_dependencies(synergos-bench synergosd)
 
 # The thesis harness writes logs that OMPL's own ompl_benchmark_statistics reads (a few seconds).

@@ -5,19 +5,23 @@
 // markdown report <out>/report.md with the thesis's figures beside ours.
 //
 // Usage: synergos-bench thesis [--robots DIR] [--out DIR] [--runs N] [--full] [--smoke]
-//                              [--only NAME[,NAME...]]
+//                              [--only NAME[,NAME...]] [--figures | --no-figures]
 //        synergos-bench table4_2 | table4_5 | table4_6 | table4_8 | table4_9 | table4_10 | table5_1
-//                       [same flags]
+//                       | table5_3 [same flags]
 //   default (quick): few runs per configuration, time limits min(thesis, 10 s), anytime planners
 //   (RRT*, HD-RRT*) stopped at 2 s; --full: the thesis's 100 runs and time limits; --smoke: one or
-//   two runs with short caps (the ctest check of the harness).
+//   two runs with short caps (the ctest check of the harness). Figures: <out>/<name>.fig.json beside
+//   the logs, drawn as PNGs by tools/plot_thesis_figures.py after the run (not in smoke mode unless
+//   --figures).
 
+#include <ompl/base/PlannerData.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/objectives/VFUpstreamCriterionOptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <chrono>
@@ -39,15 +43,19 @@
 #include "core/collision/collision_checker.h"
 #include "core/collision/collision_world.h"
 #include "core/common/error.h"
+#include "core/demo/generator_grasp.h"
+#include "core/mapping/hand_mapper.h"
 #include "core/planning/first_order.h"
 #include "core/planning/fos_kpiece.h"
 #include "core/planning/group_checker.h"
+#include "core/planning/hand_arm_planner.h"
 #include "core/planning/hd_rrtstar.h"
 #include "core/planning/ompl_bridge.h"
 #include "core/planning/planner.h"
 #include "core/planning/potential_field.h"
 #include "core/planning/thread_pool.h"
 #include "core/planning/vf_rrt.h"
+#include "core/robot/kinematics.h"
 #include "core/robot/robot_model.h"
 #include "core/scene/scene.h"
 #include "core/synergy/basis.h"
@@ -55,12 +63,14 @@
 #include "core/synergy/human_likeness.h"
 #include "core/synergy/storage.h"
 #include "core/synergy/vector_field.h"
+#include "core/tasks/grasp_taxonomy.h"
 #include "core/tasks/random.h"
 #include "core/tasks/sampling.h"
 #include "core/tasks/task_file.h"
 #include "server/goals.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/experiment_log.h"
+#include "tests/planning/bookshelf_problem.h"
 #include "tests/planning/fos_examples.h"
 #include "tests/planning/planar_arm.h"
 
@@ -83,6 +93,98 @@ std::string Num3(double v) {
   return buf;
 }
 
+// ---- figure data (tools/plot_thesis_figures.py draws the PNGs from <out>/<name>.fig.json) --------
+
+// A minimal JSON writer for the figure data: numbers, strings, arrays of points and polylines.
+class JsonOut {
+ public:
+  JsonOut& Key(const std::string& k) {
+    Sep();
+    s_ << '"' << k << "\":";
+    fresh_ = true;
+    return *this;
+  }
+  JsonOut& Str(const std::string& v) {
+    Sep();
+    s_ << '"';
+    for (char c : v) s_ << (c == '"' || c == '\\' ? "\\" : "") << c;
+    s_ << '"';
+    return *this;
+  }
+  JsonOut& Number(double v) {
+    Sep();
+    if (std::isfinite(v)) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.6g", v);
+      s_ << buf;
+    } else {
+      s_ << "null";
+    }
+    return *this;
+  }
+  JsonOut& Vector(const Eigen::VectorXd& v) {
+    Open('[');
+    for (Eigen::Index i = 0; i < v.size(); ++i) Number(v[i]);
+    return Close(']');
+  }
+  JsonOut& Polyline(const std::vector<Eigen::VectorXd>& path) {
+    Open('[');
+    for (const Eigen::VectorXd& q : path) Vector(q);
+    return Close(']');
+  }
+  JsonOut& Open(char c) {
+    Sep();
+    s_ << c;
+    fresh_ = true;
+    return *this;
+  }
+  JsonOut& Close(char c) {
+    s_ << c;
+    fresh_ = false;
+    return *this;
+  }
+  void Save(const std::string& path) const {
+    std::ofstream f(path);
+    f << s_.str() << "\n";
+  }
+
+ private:
+  void Sep() {
+    if (!fresh_) s_ << ',';
+    fresh_ = false;
+  }
+  std::ostringstream s_;
+  bool fresh_ = true;
+};
+
+// What SolveDirect keeps of a run for the figures: the path and the planner's tree edges.
+struct SolveCapture {
+  bool tree = false;  // also collect the edges
+  std::vector<Eigen::VectorXd> path;
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> edges;
+};
+
+// A 2-D field sampled on an n x n grid of the unit square (cell centres), as JSON arrays.
+void FieldGrid(JsonOut& j, const synergy::VectorField& field, int n) {
+  j.Key("grid").Open('{');
+  Eigen::VectorXd axis(n);
+  for (int i = 0; i < n; ++i) axis[i] = (i + 0.5) / n;
+  j.Key("x").Vector(axis);
+  j.Key("u").Open('[');
+  for (int r = 0; r < n; ++r) {
+    Eigen::VectorXd row(n);
+    for (int c = 0; c < n; ++c) row[c] = field.At(Eigen::Vector2d(axis[c], axis[r]))[0];
+    j.Vector(row);
+  }
+  j.Close(']').Key("v").Open('[');
+  for (int r = 0; r < n; ++r) {
+    Eigen::VectorXd row(n);
+    for (int c = 0; c < n; ++c) row[c] = field.At(Eigen::Vector2d(axis[c], axis[r]))[1];
+    j.Vector(row);
+  }
+  j.Close(']').Close('}');
+}
+
 // ---- options ------------------------------------------------------------------------------
 
 enum class Mode { kQuick, kFull, kSmoke };
@@ -93,6 +195,7 @@ struct Options {
   Mode mode = Mode::kQuick;
   int runs = 0;  // 0: the mode's default
   std::set<std::string> only;
+  bool figures = true;  // draw the PNGs after the run (off in smoke mode unless --figures)
 
   // Runs of an experiment whose quick default is `quick` (full: the thesis's 100, smoke: 1-2).
   int Runs(int quick, int smoke = 1) const {
@@ -591,6 +694,8 @@ Experiment Table45(const Options& opt) {
       "straight motion's 3 (docs/planning.md)";
   e.planners[1].name = "geometric_RRTstar";
   e.planners[1].label = "RRT* (path length)";
+  double best_cost[2] = {kMissing, kMissing};
+  std::vector<Eigen::VectorXd> best_path[2];
   for (int p = 0; p < 2; ++p) {
     const bool hd = p == 0;
     e.planners[static_cast<std::size_t>(p)].settings = {
@@ -657,6 +762,10 @@ Experiment Table45(const Options& opt) {
         r[Prop::kCost] = planning::WeightedCost(measure.PathCost(path), w);
         r[Prop::kUnitCost] = r[Prop::kLength] > 0 ? r[Prop::kCost] / r[Prop::kLength] : kMissing;
         r[Prop::kDemoDistance] = planning::MeanDistanceToDemonstrations(path, demos);
+        if (!(r[Prop::kCost] >= best_cost[p])) {  // Fig 4.8: the lowest-cost solution of each planner
+          best_cost[p] = r[Prop::kCost];
+          best_path[p] = path;
+        }
       }
       e.planners[static_cast<std::size_t>(p)].runs.push_back(r);
     }
@@ -667,6 +776,25 @@ Experiment Table45(const Options& opt) {
       "Direction (thesis: HD-RRT* follows the demonstrations): mean distance to the demonstrations " +
       Num3(d_hd.mean) + " rad (HD-RRT*) vs " + Num3(d_star.mean) + " rad (RRT*) — " +
       (d_hd.mean < d_star.mean ? "held" : "NOT held") + ".");
+  {  // Fig 4.8
+    JsonOut j;
+    j.Open('{').Key("figure").Str("4.8").Key("l1").Number(arm.l1).Key("l2").Number(arm.l2);
+    j.Key("discs").Open('[');
+    for (const auto& d : arm.discs) j.Vector(Eigen::Vector3d(d.centre.x(), d.centre.y(), d.radius));
+    j.Close(']').Key("start").Vector(arm.start).Key("goal").Vector(arm.goal);
+    j.Key("demonstrations").Open('[');
+    for (const auto& d : demos) j.Polyline(d);
+    j.Close(']').Key("paths").Open('{');
+    j.Key("HD-RRT*").Polyline(best_path[0]).Key("RRT* (length)").Polyline(best_path[1]);
+    j.Close('}')
+        .Key("costs")
+        .Open('{')
+        .Key("HD-RRT*")
+        .Number(best_cost[0])
+        .Key("RRT* (length)")
+        .Number(best_cost[1]);
+    j.Close('}').Close('}').Save(opt.out + "/" + e.name + ".fig.json");
+  }
   e.total_seconds = Since(t0);
   return e;
 }
@@ -837,7 +965,7 @@ Experiment Table46(Madar& m, const Options& opt, planning::ThreadPool& pool) {
 // Solves `pdef` until exact or `cap` s (anytime planners: to the cap); U against `field`.
 RunRecord SolveDirect(const ob::SpaceInformationPtr& si, const ob::ProblemDefinitionPtr& pdef,
                       const ob::PlannerPtr& planner, double cap, const synergy::VectorField& field,
-                      bool joint_length) {
+                      bool joint_length, SolveCapture* capture = nullptr) {
   planner->setProblemDefinition(pdef);
   planner->setup();
   planning::CancellationToken token;
@@ -872,6 +1000,23 @@ RunRecord SolveDirect(const ob::SpaceInformationPtr& si, const ob::ProblemDefini
     path.push_back(q);
   }
   r[Prop::kUpstream] = synergy::UpstreamCriterion(field, path);
+  if (capture != nullptr) {
+    capture->path = path;
+    if (capture->tree) {
+      ob::PlannerData data(si);
+      planner->getPlannerData(data);
+      for (unsigned int v = 0; v < data.numVertices(); ++v) {
+        std::vector<unsigned int> out;
+        data.getEdges(v, out);
+        Eigen::VectorXd a(values.size()), b(values.size());
+        values.Get(data.getVertex(v).getState(), a);
+        for (unsigned int w : out) {
+          values.Get(data.getVertex(w).getState(), b);
+          capture->edges.emplace_back(a, b);
+        }
+      }
+    }
+  }
   double length = 0.0;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     length += joint_length ? (path[i + 1] - path[i]).lpNorm<1>() : (path[i + 1] - path[i]).norm();
@@ -947,13 +1092,24 @@ std::vector<Experiment> Table48(const Options& opt) {
         {},
         {},
         ""};
+    // Fig 4.13: the path of least U of each planner over the runs.
+    std::vector<Eigen::VectorXd> min_path[3];
+    double min_u[3] = {kMissing, kMissing, kMissing};
+    auto keep = [&](int planner, const RunRecord& r, const SolveCapture& c) {
+      if (r[Prop::kSolved] > 0.5 && !(r[Prop::kUpstream] >= min_u[planner])) {
+        min_u[planner] = r[Prop::kUpstream];
+        min_path[planner] = c.path;
+      }
+    };
     for (int run = 0; run < e.runs_per_planner; ++run) {
       const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
       {
         const auto u = fx::MakeUnitSquare(fx::FieldStart(), fx::FieldGoal(), seed);
         auto p = std::make_shared<planning::VfRrt>(u.si, field);
         p->setRange(kSquareStep);
-        e.planners[0].runs.push_back(SolveDirect(u.si, u.pdef, p, e.time_limit_s, *field, false));
+        SolveCapture c;
+        e.planners[0].runs.push_back(SolveDirect(u.si, u.pdef, p, e.time_limit_s, *field, false, &c));
+        keep(0, e.planners[0].runs.back(), c);
       }
       {
         const double exploration = unit(param_rng);
@@ -962,14 +1118,30 @@ std::vector<Experiment> Table48(const Options& opt) {
         const auto u = fx::MakeUnitSquare(fx::FieldStart(), fx::FieldGoal(), seed);
         auto p = std::make_shared<planning::VfRrtOriginal>(u.si, field, exploration, lambda, period);
         p->setRange(kSquareStep);
-        e.planners[1].runs.push_back(SolveDirect(u.si, u.pdef, p, e.time_limit_s, *field, false));
+        SolveCapture c;
+        e.planners[1].runs.push_back(SolveDirect(u.si, u.pdef, p, e.time_limit_s, *field, false, &c));
+        keep(1, e.planners[1].runs.back(), c);
       }
       {
         const auto u = fx::MakeUnitSquare(fx::FieldStart(), fx::FieldGoal(), seed);
         auto p = std::make_shared<planning::VfRrtOriginal>(u.si, field);
         p->setRange(kSquareStep);
-        e.planners[2].runs.push_back(SolveDirect(u.si, u.pdef, p, e.time_limit_s, *field, false));
+        SolveCapture c;
+        e.planners[2].runs.push_back(SolveDirect(u.si, u.pdef, p, e.time_limit_s, *field, false, &c));
+        keep(2, e.planners[2].runs.back(), c);
       }
+    }
+    {
+      JsonOut j;
+      j.Open('{').Key("figure").Str("4.13").Key("field").Str(fx::FieldName(which));
+      j.Key("start").Vector(fx::FieldStart()).Key("goal").Vector(fx::FieldGoal());
+      FieldGrid(j, *field, 41);
+      j.Key("paths").Open('[');
+      for (int k = 0; k < 3; ++k) {
+        j.Open('{').Key("label").Str(e.planners[static_cast<std::size_t>(k)].label).Key("U").Number(min_u[k]);
+        j.Key("path").Polyline(min_path[k]).Close('}');
+      }
+      j.Close(']').Close('}').Save(opt.out + "/" + e.name + ".fig.json");
     }
     const double sm = SuccessRate(e.planners[0]), so = SuccessRate(e.planners[1]);
     const Summary tm = Summarise(e.planners[0], Prop::kTime, false),
@@ -1034,6 +1206,7 @@ Experiment Table49(const Options& opt) {
     e.planners.push_back({kFosNames[i], kFosLabels[i], {{"range", "0.05"}}, {}, thesis[i], ""});
   }
   e.planners[2].label = "(c) VF-RRT (modified; the thesis: original, tuned)";
+  SolveCapture first_run[4];
   for (int run = 0; run < e.runs_per_planner; ++run) {
     const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
     for (int i = 0; i < 4; ++i) {
@@ -1041,9 +1214,32 @@ Experiment Table49(const Options& opt) {
       const bool star = i == 3;
       const ob::PlannerPtr p = star ? UpstreamRrtStar(u.si, u.pdef, tree, kSquareStep)
                                     : planning::MakeFirstOrderPlanner(kFosIds[i], u.si, tree, kSquareStep, 0);
+      SolveCapture c;
+      c.tree = run == 0;  // Fig 4.15: the trees and paths of the first run
       e.planners[static_cast<std::size_t>(i)].runs.push_back(
-          SolveDirect(u.si, u.pdef, p, star ? anytime : e.time_limit_s, *tree, false));
+          SolveDirect(u.si, u.pdef, p, star ? anytime : e.time_limit_s, *tree, false, &c));
+      if (run == 0) first_run[i] = std::move(c);
     }
+  }
+  {
+    JsonOut j;
+    j.Open('{')
+        .Key("figure")
+        .Str("4.15")
+        .Key("start")
+        .Vector(fx::RegionStart())
+        .Key("goal")
+        .Vector(fx::RegionGoal());
+    FieldGrid(j, *tree, 15);
+    j.Key("planners").Open('[');
+    for (int i = 0; i < 4; ++i) {
+      j.Open('{').Key("label").Str(e.planners[static_cast<std::size_t>(i)].label);
+      j.Key("path").Polyline(first_run[i].path).Key("edges").Open('[');
+      for (const auto& [a, b] : first_run[i].edges)
+        j.Open('[').Number(a[0]).Number(a[1]).Number(b[0]).Number(b[1]).Close(']');
+      j.Close(']').Close('}');
+    }
+    j.Close(']').Close('}').Save(opt.out + "/" + e.name + ".fig.json");
   }
   FosFindings(e);
   e.total_seconds = Since(t0);
@@ -1394,6 +1590,306 @@ Experiment Table51(const Options& opt, planning::ThreadPool& pool) {
   return e;
 }
 
+// ---- Table 5.3: the hand-arm multi-goal planner on the bookshelf (Section 5.2.4) ---------------
+
+namespace bookshelf = planning::bookshelf;
+
+constexpr double kBookshelfPlanningMargin = bookshelf::kPlanningMargin;
+
+// Fractions of hand postures free at `margin` (the right arm at the start, 1000 draws each):
+// uniform within the hand's limits, and from the pre-grasp B_k (clamped to the limits).
+std::pair<double, double> FreeHandFractions(const robot::RobotModelPtr& model, const scene::ScenePtr& scene,
+                                            double margin, const Eigen::VectorXd& start,
+                                            const std::string& group_name, const std::vector<int>& hand_idx,
+                                            const synergy::SynergyBox& box) {
+  collision::CollisionParams p;
+  p.planning_margin = margin;
+  p.validation_margin = std::min(p.validation_margin, margin);
+  const auto world = collision::CollisionWorld::Build(model, scene, p);
+  planning::GroupChecker gc(world, group_name, start, 0.02);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::VectorXd q0 = model->GetGroupValues(model->FindGroup(group_name), start);
+  int uniform = 0, boxed = 0;
+  for (int k = 0; k < 1000; ++k) {
+    Eigen::VectorXd a = q0, b = q0;
+    const Eigen::VectorXd h = box.Sample(rng);
+    for (std::size_t i = 0; i < hand_idx.size(); ++i) {
+      const int j = hand_idx[i];
+      a[j] = gc.lower()[j] + u(rng) * (gc.upper()[j] - gc.lower()[j]);
+      b[j] = std::clamp(h[static_cast<Eigen::Index>(i)], gc.lower()[j], gc.upper()[j]);
+    }
+    uniform += gc.IsValid(a) ? 1 : 0;
+    boxed += gc.IsValid(b) ? 1 : 0;
+  }
+  return {uniform / 1000.0, boxed / 1000.0};
+}
+
+Experiment Table53(Madar& m, const Options& opt, planning::ThreadPool& pool) {
+  const Clock::time_point t0 = Clock::now();
+  const std::string group_name = "right_hand_arm";
+  const tasks::Task task = tasks::LoadTask(m.robots + "/madar/tasks/bookshelf_grasp.json");
+  // The planning margin of this experiment: 5 mm, not the default 1 cm (bookshelf::kPlanningMargin,
+  // docs/experiments.md); every returned path is validated at the 2 mm validation margin below.
+  collision::CollisionParams cparams;
+  cparams.planning_margin = kBookshelfPlanningMargin;
+  const scene::ScenePtr shelf_scene = scene::Scene::Load(task.scene_path);
+  const auto world = collision::CollisionWorld::Build(m.model, shelf_scene, cparams);
+  const robot::Group& group = m.model->FindGroup(group_name);
+  const std::vector<int> hand_idx = bookshelf::IndicesIn(*m.model, group_name, "right_hand");
+  const auto pregrasp = m.Box("grasp_pregrasp");
+  std::vector<std::shared_ptr<const synergy::SynergyBox>> families;
+  std::string ks;
+  for (int f = 1; f <= tasks::kGraspFamilyCount; ++f) {
+    families.push_back(m.Box("grasp_family" + std::to_string(f)));
+    ks += (f > 1 ? ", " : "") + std::to_string(families.back()->dimension());
+  }
+  std::vector<const synergy::SynergyBasis*> hand_parts = {&m.Model("grasp_pregrasp").zero_order->basis};
+  for (int f = 1; f <= tasks::kGraspFamilyCount; ++f)
+    hand_parts.push_back(&m.Model("grasp_family" + std::to_string(f)).zero_order->basis);
+  const bookshelf::ConstantFirstOrderField h_reference(bookshelf::PooledHandBasis(hand_parts));
+  const bookshelf::GraspPostures postures = bookshelf::MapGraspPostures(m.model, task, m.home);
+  planning::MotionPlanner planner(world, pool);
+
+  Experiment e;
+  e.name = "table5_3";
+  e.title = "Table 5.3 — the hand-arm multi-goal planner on the bookshelf (Section 5.2.4, Fig 5.9)";
+  e.date = UtcNow();
+  e.runs_per_planner = opt.Runs(5, 1);
+  e.time_limit_s = opt.Limit(100.0, 2.0);
+  e.seed = 5300;
+  e.setup =
+      "Task `bookshelf_grasp`: MADAR at home in front of the bookshelf, the base drawn per run within the "
+      "task's ranges (x 0.10-0.20 m, y ±0.05 m, yaw ±0.1 rad: \"lightly modifying at random the pose of the "
+      "robot base\"), the right hand to grasp the cylinder on the third shelf with one of the task's 8 "
+      "grasps "
+      "(4 families). Group `right_hand_arm` (UR5 + Allegro, 22 coordinates). Goals (Alg 14 lines 3-6): per "
+      "grasp the flange pose from the task's grasp frame, closed-form IK (the nearest of the up to 8 "
+      "solutions whose hand is free), the hand on its closing motion from the open pre-grasp hand to the "
+      "grasp type's posture (the generator's template through the models' hand mapping), kept up to the "
+      "last 5 % step before anything comes within the planning margin (the cylinder included: the "
+      "free-space motion ends at contact; the closing under contact is the hand controller's), and the "
+      "hand backed off along the grasp's approach direction by the least of 0-40 mm (5 mm steps) that "
+      "frees the open hand. Planning margin 5 mm, not the default 1 cm (see the findings); every returned "
+      "path validated at the 2 mm validation margin. "
+      "Boxes: pre-grasp B_k of grasp_pregrasp (k = " +
+      std::to_string(pregrasp->dimension()) + "), family B_k of grasp_family1..4 (k = " + ks +
+      "); (c) associates each family with another family's box (a random derangement per run). (a) is "
+      "OMPL's RRTConnect through the query procedure (the goal list: each instance races one start-goal "
+      "pair); (a') the hand-arm planner without boxes (multi-goal, the less greedy connection). Every "
+      "configuration: the same world and checker, 10 instances on the 2-thread pool, first success wins, "
+      "ε = 1 rad, motion resolution 0.02 rad. Length Σ|Δq| over the 22 coordinates (rad, unweighted); H "
+      "(Eq 3.34) of the hand coordinates against the pooled postural synergies of the five grasp models as a "
+      "zero-mean velocity basis (the thesis's reference, recordings of free finger movements, does not exist "
+      "here).";
+  e.columns = {Prop::kQueryTime, Prop::kSearchTime,      Prop::kIterations,
+               Prop::kTreeNodes, Prop::kCollisionChecks, Prop::kValidMotionRate,
+               Prop::kLength,    Prop::kHumanLikeness,   Prop::kValidQueries};
+  e.baseline = 0;
+  auto thesis = [](double success, double time, double iterations, double checks, double valid, double length,
+                   double h) -> ThesisFigures {
+    return {{Prop::kSolved, success},        {Prop::kTime, time},
+            {Prop::kIterations, iterations}, {Prop::kCollisionChecks, checks},
+            {Prop::kValidMotionRate, valid}, {Prop::kLength, length},
+            {Prop::kHumanLikeness, h}};
+  };
+  e.planners.push_back({"geometric_RRTConnect",
+                        "(a) RRTConnect, no synergies",
+                        {},
+                        {},
+                        thesis(0.97, 51.80, 1834, 32231, 0.683, 14.18, 0.736),
+                        ""});
+  e.planners.push_back({"geometric_HandArm_proper",
+                        "(b) hand-arm planner, proper grasp synergies",
+                        {},
+                        {},
+                        thesis(1.0, 6.21, 274, 10649, 0.800, 7.79, 0.831),
+                        ""});
+  e.planners.push_back({"geometric_HandArm_mismatched",
+                        "(c) hand-arm planner, mismatched grasp synergies",
+                        {},
+                        {},
+                        thesis(1.0, 11.79, 484, 13667, 0.753, 8.35, 0.819),
+                        ""});
+  e.planners.push_back({"geometric_HandArm_no_boxes",
+                        "(a') hand-arm planner without synergies (not in the thesis)",
+                        {},
+                        {},
+                        {},
+                        ""});
+  collision::CollisionChecker validator(world);
+  int validated = 0, invalid_paths = 0;
+  tasks::TaskRng rng(e.seed);
+  std::mt19937_64 perm_rng(e.seed);
+  std::vector<double> closure;
+  int goals_total = 0;
+  for (int run = 0; run < e.runs_per_planner; ++run) {
+    const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
+    const Clock::time_point ts = Clock::now();
+    const tasks::TaskPoses poses = tasks::SampleTaskPoses(task, rng);
+    const bookshelf::BookshelfRun b =
+        bookshelf::BookshelfGoals(m.model, world, task, poses, postures, group_name);
+    const double sampling = Since(ts);
+    goals_total += static_cast<int>(b.goals.configurations.size());
+    closure.insert(closure.end(), b.closure.begin(), b.closure.end());
+    if (run == 0) {
+      std::ostringstream f;
+      f << "Goals of the first run: " << b.goals.configurations.size() << " of " << task.grasps.size()
+        << " grasps valid (";
+      for (std::size_t i = 0; i < b.names.size(); ++i)
+        f << (i ? ", " : "") << b.names[i] << " closed " << Num3(100 * b.closure[i]) << " %, backed off "
+          << Num3(1e3 * b.backoff[i]) << " mm";
+      f << ")";
+      for (const std::string& r : b.goals.rejected) f << "; rejected " << r << " at the grasp";
+      f << ". Goal construction (IK, closing motion) took " << Num3(sampling * 1e3)
+        << " ms, counted as sampling.";
+      e.findings.push_back(f.str());
+      std::ostringstream free;
+      free << "Free hand postures (right arm at the start, 1000 draws; uniform within the limits / from the "
+              "pre-grasp B_k): ";
+      for (double margin : {0.01, kBookshelfPlanningMargin, 0.002}) {
+        const auto [fu, fb] =
+            FreeHandFractions(m.model, shelf_scene, margin, b.start, group_name, hand_idx, *pregrasp);
+        free << (margin == 0.01 ? "" : "; ") << Num3(margin * 1e3) << " mm margin " << Num3(100 * fu)
+             << " % / " << Num3(100 * fb) << " %";
+      }
+      free << ". At the default 1 cm the finger-finger pairs reject most postures and no planner solved the "
+              "task within 10 s (docs/experiments.md); this experiment plans at " +
+                  Num3(kBookshelfPlanningMargin * 1e3) + " mm.";
+      e.findings.push_back(free.str());
+    }
+    std::vector<int> derangement = {1, 2, 3, 4};
+    do {
+      std::shuffle(derangement.begin(), derangement.end(), perm_rng);
+    } while (derangement[0] == 1 || derangement[1] == 2 || derangement[2] == 3 || derangement[3] == 4);
+    for (std::size_t c = 0; c < e.planners.size(); ++c) {
+      PlannerRecord& p = e.planners[c];
+      planning::PlanningRequest q;
+      q.group = group_name;
+      q.start_state = b.start;
+      q.goal = planning::ConfigurationSet::List(b.goals.configurations);
+      q.planner = c == 0 ? planning::kRrtConnect : planning::kHandArm;
+      q.allowed_time = e.time_limit_s;
+      q.seed = seed;
+      q.params.instances = 10;
+      q.params.range = 1.0;
+      q.params.query.num_sampled_queries = 100;
+      q.hand_arm.hand_group = "right_hand";
+      q.hand_arm.goal_families = b.goals.families;
+      if (c == 1 || c == 2) {
+        q.hand_arm.pregrasp_box = pregrasp;
+        for (int f = 1; f <= tasks::kGraspFamilyCount; ++f) {
+          const int use = c == 2 ? derangement[static_cast<std::size_t>(f - 1)] : f;
+          q.hand_arm.family_boxes.push_back(families[static_cast<std::size_t>(use - 1)]);
+        }
+      }
+      if (run == 0) {
+        p.settings = RequestSettings(q, c == 1   ? "grasp_pregrasp + grasp_family1..4"
+                                        : c == 2 ? "grasp_pregrasp + grasp_family1..4, deranged"
+                                                 : "none");
+      }
+      if (b.goals.configurations.empty()) {
+        RunRecord r;
+        r[Prop::kTime] = sampling;
+        r[Prop::kSolved] = 0;
+        r[Prop::kStatus] = static_cast<double>(static_cast<int>(planning::PlanningStatus::kInvalidGoal));
+        r[Prop::kSamplingTime] = sampling;
+        p.runs.push_back(r);
+        continue;
+      }
+      const planning::PlanningResult res = planner.Plan(q);
+      RunRecord r = Record(res, sampling, nullptr);
+      bool valid_path = res.status == planning::PlanningStatus::kSolved && res.path.size() >= 2;
+      if (valid_path) {  // the path at the validation margin, all pairs, every 0.01 rad
+        collision::MotionParams mp;
+        mp.max_step_rad = 0.01;
+        mp.check_start = true;
+        Eigen::VectorXd from = b.start, to = b.start;
+        for (std::size_t k = 0; k + 1 < res.path.size() && valid_path; ++k) {
+          m.model->SetGroupValues(group, res.path[k], from);
+          m.model->SetGroupValues(group, res.path[k + 1], to);
+          valid_path =
+              validator.CheckMotion(from, to, *world->AllPairs(), collision::Margin::kValidation, mp).valid;
+        }
+        ++validated;
+        if (!valid_path) {
+          ++invalid_paths;
+          r[Prop::kSolved] = 0;
+          r[Prop::kStatus] = static_cast<double>(static_cast<int>(planning::PlanningStatus::kNotSolved));
+        }
+      }
+      if (valid_path) {
+        std::vector<Eigen::VectorXd> hand_path;
+        for (const Eigen::VectorXd& x : res.path) {
+          Eigen::VectorXd hq(static_cast<Eigen::Index>(hand_idx.size()));
+          for (std::size_t h = 0; h < hand_idx.size(); ++h) hq[static_cast<Eigen::Index>(h)] = x[hand_idx[h]];
+          hand_path.push_back(hq);
+        }
+        if (JointMotion(hand_path) > 0)
+          r[Prop::kHumanLikeness] = synergy::HumanLikeness(h_reference, hand_path);
+      } else if (p.note.empty()) {
+        p.note = "first failure (run " + std::to_string(run) + "): " + planning::ToString(res.status) +
+                 " — " + res.message;
+      }
+      p.runs.push_back(r);
+    }
+  }
+  e.findings.push_back("Validation: " + std::to_string(validated) +
+                       " returned paths checked at the 2 mm validation "
+                       "margin (all pairs, every 0.01 rad), " +
+                       std::to_string(invalid_paths) + " failed (counted as unsolved).");
+  if (!closure.empty()) {
+    e.findings.push_back("Over all runs: " + Num3(static_cast<double>(goals_total) / e.runs_per_planner) +
+                         " valid grasp goals per run, the hands closed " +
+                         Num3(100 * Quantile(closure, 0.5)) +
+                         " % of the way (median) before the planning margin.");
+  }
+  const Summary ta = Summarise(e.planners[0], Prop::kTime, false),
+                tb = Summarise(e.planners[1], Prop::kTime, false),
+                tc = Summarise(e.planners[2], Prop::kTime, false);
+  const Summary ca = Summarise(e.planners[0], Prop::kCollisionChecks, true),
+                cb = Summarise(e.planners[1], Prop::kCollisionChecks, true);
+  const Summary ha = Summarise(e.planners[0], Prop::kHumanLikeness, true),
+                hb = Summarise(e.planners[1], Prop::kHumanLikeness, true);
+  const double sa = SuccessRate(e.planners[0]), sb = SuccessRate(e.planners[1]),
+               sc = SuccessRate(e.planners[2]);
+  auto verdict = [](bool held) { return held ? std::string("held") : std::string("NOT held"); };
+  e.findings.push_back("Direction (thesis: proper synergies faster than none, 6.2 s vs 51.8 s): success " +
+                       Num3(100 * sb) + " % vs " + Num3(100 * sa) + " %, median " + Num3(tb.median * 1e3) +
+                       " ms vs " + Num3(ta.median * 1e3) + " ms — " +
+                       verdict(sb >= sa && tb.median < ta.median) + "; mean collision checks " +
+                       Num3(cb.mean) + " vs " + Num3(ca.mean) + " — " + verdict(cb.mean < ca.mean) + ".");
+  e.findings.push_back("Direction (thesis: mismatched synergies between proper and none, 11.8 s): median " +
+                       Num3(tc.median * 1e3) + " ms, success " + Num3(100 * sc) + " % — " +
+                       verdict(tc.median >= tb.median && tc.median < ta.median) + ".");
+  e.findings.push_back("Direction (thesis: synergies give a higher H, 83.1 % vs 73.6 %): H " + Num3(hb.mean) +
+                       " vs " + Num3(ha.mean) + " — " + verdict(hb.mean > ha.mean) + ".");
+  {  // the figure of Table 5.3: ours beside the thesis's, per configuration
+    JsonOut j;
+    j.Open('{').Key("figure").Str("table5_3").Key("planners").Open('[');
+    const Prop props[] = {Prop::kSolved,          Prop::kTime,   Prop::kCollisionChecks,
+                          Prop::kValidMotionRate, Prop::kLength, Prop::kHumanLikeness};
+    for (const PlannerRecord& p : e.planners) {
+      j.Open('{').Key("label").Str(p.label).Key("ours").Open('{');
+      for (Prop prop : props) {
+        const double v = prop == Prop::kSolved ? SuccessRate(p)
+                         : prop == Prop::kTime ? Summarise(p, prop, false).median
+                                               : Summarise(p, prop, true).mean;
+        j.Key(Info(prop).name).Number(v);
+      }
+      j.Close('}').Key("thesis").Open('{');
+      for (Prop prop : props) {
+        const auto it = p.thesis.find(prop);
+        j.Key(Info(prop).name).Number(it == p.thesis.end() ? kMissing : it->second);
+      }
+      j.Close('}').Close('}');
+    }
+    j.Close(']').Close('}').Save(opt.out + "/" + e.name + ".fig.json");
+  }
+  e.total_seconds = Since(t0);
+  return e;
+}
+
 // ---- driver -----------------------------------------------------------------------------------
 
 struct Suite {
@@ -1460,10 +1956,32 @@ void WriteTargets(Suite& s) {
   out << "\n";
 }
 
+// The PNGs of the figures (tools/plot_thesis_figures.py, Debian's python3-matplotlib) from the
+// <name>.fig.json files beside the logs. Never fails the run: a missing Python or matplotlib is
+// reported and the data stays for a later `python3 tools/plot_thesis_figures.py OUT`.
+void DrawFigures(const std::string& out) {
+  const std::string python = "/usr/bin/python3";
+  const std::string script = std::string(SYNERGOS_BENCH_TOOLS_DIR) + "/plot_thesis_figures.py";
+  if (!std::filesystem::exists(python) || !std::filesystem::exists(script)) {
+    std::printf("figures not drawn: %s or %s is missing (the data is in %s/*.fig.json)\n", python.c_str(),
+                script.c_str(), out.c_str());
+    return;
+  }
+  const std::string command = python + " '" + script + "' '" + out + "'";
+  const int status = std::system(command.c_str());
+  if (status != 0) {
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::printf("figures not drawn (%s exited with %d); the data is in %s/*.fig.json\n", script.c_str(), code,
+                out.c_str());
+  }
+  std::fflush(stdout);
+}
+
 int RunThesis(const std::vector<std::string>& args, const std::set<std::string>& preset) {
   Suite s;
   Options& opt = s.opt;
   if (const char* env = std::getenv("SYNERGOS_ROBOTS_DIR")) opt.robots = env;
+  bool figures_set = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
@@ -1480,6 +1998,13 @@ int RunThesis(const std::vector<std::string>& args, const std::set<std::string>&
       opt.mode = Mode::kFull;
     } else if (a == "--smoke") {
       opt.mode = Mode::kSmoke;
+      if (!figures_set) opt.figures = false;
+    } else if (a == "--figures") {
+      opt.figures = true;
+      figures_set = true;
+    } else if (a == "--no-figures") {
+      opt.figures = false;
+      figures_set = true;
     } else if (a == "--only") {
       std::stringstream list(value());
       std::string item;
@@ -1489,7 +2014,9 @@ int RunThesis(const std::vector<std::string>& args, const std::set<std::string>&
     } else {
       std::fprintf(stderr,
                    "usage: synergos-bench thesis [--robots DIR] [--out DIR] [--runs N] [--full] [--smoke] "
-                   "[--only table4_2,table4_5,table4_6,table4_8,table4_9,table4_10,table5_1]\n");
+                   "[--figures | "
+                   "--no-figures] "
+                   "[--only table4_2,table4_5,table4_6,table4_8,table4_9,table4_10,table5_1,table5_3]\n");
       return 2;
     }
   }
@@ -1529,17 +2056,13 @@ int RunThesis(const std::vector<std::string>& args, const std::set<std::string>&
     for (int which = 1; which <= 3; ++which) s.Emit(Table410Case(need_madar(), opt, pool, which));
   });
   s.Run("table5_1", [&] { s.Emit(Table51(opt, pool)); });
-  s.report << "## Not run\n\n";
-  s.report
-      << "- Table 5.3 (hand-arm planner with proper, mismatched and no synergies, bookshelf): the grasp "
-         "configurations close the hand on the object, which the checker reports as collisions until "
-         "per-plan "
-         "allowed collisions exist; the closed postures also collide between fingers at the planning margin "
-         "(docs/planning.md, Chapter 5 limits).\n";
+  s.Run("table5_3", [&] { s.Emit(Table53(need_madar(), opt, pool)); });
+  if (!s.skipped.empty()) s.report << "## Not run\n\n";
   for (const std::string& sk : s.skipped) s.report << "- failed: " << sk << "\n";
   s.report << "\nTotal: " << Num3(Since(t0)) << " s.\n";
   s.report.close();
   Metric("thesis_total_seconds", Since(t0), "s");
+  if (opt.figures) DrawFigures(opt.out);
   std::printf("report: %s/report.md\n", opt.out.c_str());
   for (const std::string& w : s.written) std::printf("log: %s\n", w.c_str());
   return s.errors == 0 ? 0 : 1;
@@ -1569,6 +2092,9 @@ int RunT410(const std::vector<std::string>& args) {
 int RunT51(const std::vector<std::string>& args) {
   return RunThesis(args, {"table5_1"});
 }
+int RunT53(const std::vector<std::string>& args) {
+  return RunThesis(args, {"table5_3"});
+}
 
 }  // namespace
 
@@ -1584,5 +2110,7 @@ SYNERGOS_BENCH_SUITE("table4_9", "thesis Table 4.9: FOS planners on the four-reg
 SYNERGOS_BENCH_SUITE("table4_10", "thesis Table 4.10: FOS planners on MADAR's arms (Assembly, Bottle)",
                      RunT410);
 SYNERGOS_BENCH_SUITE("table5_1", "thesis Table 5.1: approach planner vs RRTConnect (base + arms)", RunT51);
+SYNERGOS_BENCH_SUITE("table5_3",
+                     "thesis Table 5.3: hand-arm planner with proper, mismatched and no synergies", RunT53);
 
 }  // namespace synergos::bench
