@@ -7,8 +7,8 @@
 //     and the overhead's ratio to the baseline call;
 //   - the same plan with try_direct_motion false (RRTConnect searches, ~0.3 ms of core time plus
 //     the timing of its longer path): the same figures;
-//   - Plan throughput of the demonstration plan (arms, home -> ready, RRTConnect, one instance per
-//     plan) with 1, 2, 8 and 32 concurrent clients, and each level's ratio to one client.
+//   - Plan throughput of the demonstration plan (arms, home -> ready, RRTConnect searching even
+//     though the straight motion is free, one instance per plan) with 1, 2, 8 and 32 concurrent clients, and each level's ratio to one client.
 // Options: --calls N (baseline and trivial plans, default 2000 / 500), --plans N (per throughput
 // level, default 64).
 
@@ -111,6 +111,7 @@ v1::PlanRequest DemoPlan() {
   r.set_model("none");
   r.set_num_instances(1);
   r.set_allowed_time_s(10);
+  r.set_try_direct_motion(false);  // home -> ready is a free straight motion in the empty scene
   return r;
 }
 
