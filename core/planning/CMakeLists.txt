@@ -1,11 +1,13 @@
 # OMPL is a private dependency: planner.h, query.h, group_checker.h, thread_pool.h and cancel.h
-# include no OMPL or Boost header. ompl_bridge.h and zos_rrtconnect.h are OMPL-facing.
+# include no OMPL or Boost header. ompl_bridge.h, bidirectional_trees.h and the planners' headers are
+# OMPL-facing.
 synergos_library(NAME planning
   SOURCES
     thread_pool.cc
     group_checker.cc
     query.cc
     ompl_bridge.cc
+    bidirectional_trees.cc
     zos_rrtconnect.cc
     first_order.cc
     vf_rrt.cc

@@ -2,8 +2,6 @@
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
-#include <ompl/geometric/PathGeometric.h>
-#include <ompl/tools/config/SelfConfig.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,12 +14,6 @@
 namespace ob = ompl::base;
 
 namespace synergos::planning {
-
-struct ApproachPlanner::Motion {
-  ob::State* state = nullptr;
-  Eigen::VectorXd q;
-  Motion* parent = nullptr;
-};
 
 ApproachLayout MakeApproachLayout(const robot::RobotModel& model, const robot::Group& group,
                                   const ApproachOptions& options) {
@@ -100,7 +92,7 @@ ApproachPlanner::ApproachPlanner(const ob::SpaceInformationPtr& si, const GroupV
                                  std::shared_ptr<const synergy::SectorTree> sector_tree,
                                  const Eigen::Vector3d& table_pose)
     : ob::Planner(si, "Approach"), map_(map), layout_(std::move(layout)), tree_(std::move(sector_tree)),
-      table_pose_(table_pose) {
+      table_pose_(table_pose), trees_(si) {
   specs_.recognizedGoal = ob::GOAL_SAMPLEABLE_REGION;
   specs_.directed = true;
   declareParam<double>("base_range", this, &ApproachPlanner::setBaseRange, &ApproachPlanner::getBaseRange,
@@ -111,44 +103,17 @@ ApproachPlanner::ApproachPlanner(const ob::SpaceInformationPtr& si, const GroupV
                              &ApproachPlanner::getMaxIterations, "0:1000:10000000");
 }
 
-ApproachPlanner::~ApproachPlanner() {
-  FreeMemory();
-}
+ApproachPlanner::~ApproachPlanner() = default;
 
 void ApproachPlanner::setup() {
   ob::Planner::setup();
-  auto distance = [this](const Motion* a, const Motion* b) { return si_->distance(a->state, b->state); };
-  for (Tree* t : {&start_tree_, &goal_tree_}) {
-    if (!*t) t->reset(ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion*>(this));
-    (*t)->setDistanceFunction(distance);
-  }
-}
-
-void ApproachPlanner::FreeMemory() {
-  std::vector<Motion*> motions;
-  for (Tree* t : {&start_tree_, &goal_tree_}) {
-    if (!*t) continue;
-    motions.clear();
-    (*t)->list(motions);
-    for (Motion* m : motions) {
-      if (m->state != nullptr) si_->freeState(m->state);
-      delete m;
-    }
-  }
+  trees_.Setup(this);
 }
 
 void ApproachPlanner::clear() {
   ob::Planner::clear();
   sampler_.reset();
-  FreeMemory();
-  if (start_tree_) start_tree_->clear();
-  if (goal_tree_) goal_tree_->clear();
-  connection_ = {nullptr, nullptr};
-  iterations_ = extend_calls_ = extend_successes_ = 0;
-}
-
-std::size_t ApproachPlanner::tree_nodes() const {
-  return (start_tree_ ? start_tree_->size() : 0) + (goal_tree_ ? goal_tree_->size() : 0);
+  trees_.Clear();
 }
 
 Eigen::VectorXd ApproachPlanner::Steer(const Eigen::VectorXd& q_near, const Eigen::VectorXd& q_target) const {
@@ -187,13 +152,13 @@ Eigen::VectorXd ApproachPlanner::Steer(const Eigen::VectorXd& q_near, const Eige
   return q_new;
 }
 
-ApproachPlanner::Motion* ApproachPlanner::Extend(Tree& tree, const Eigen::VectorXd& target, bool& reached) {
-  ++extend_calls_;
+ApproachPlanner::Motion* ApproachPlanner::Extend(BidirectionalTrees::Side side, const Eigen::VectorXd& target,
+                                                 bool& reached) {
   const ApproachLayout& L = *layout_;
   Motion query;
   query.state = si_->allocState();
   map_.FromGroupValues(target, query.state);
-  Motion* near = tree->nearest(&query);  // line 1
+  Motion* near = trees_.Nearest(side, query);  // line 1
   si_->freeState(query.state);
   // Deviation (see the header): within ε_χ and ε_θ the target itself.
   const Eigen::Vector2d d_chi(target[L.base_x] - near->q[L.base_x], target[L.base_y] - near->q[L.base_y]);
@@ -205,109 +170,43 @@ ApproachPlanner::Motion* ApproachPlanner::Extend(Tree& tree, const Eigen::Vector
   }
   for (int g : L.others) d_rest += std::pow(target[g] - near->q[g], 2);
   reached = d_chi.norm() <= base_range_ && std::sqrt(d_rest) <= upper_body_range_;
-  const Eigen::VectorXd q_new = reached ? target : Steer(near->q, target);  // lines 2-5
-  auto* motion = new Motion;
-  motion->state = si_->allocState();
-  map_.FromGroupValues(q_new, motion->state);
+  Eigen::VectorXd q_new = reached ? target : Steer(near->q, target);  // lines 2-5
+  ob::State* state = si_->allocState();
+  map_.FromGroupValues(q_new, state);
   // Lines 6-10: the validator checks the limits and the states of the straight motion.
-  if (si_->distance(near->state, motion->state) <= 1e-12 || !si_->checkMotion(near->state, motion->state)) {
-    si_->freeState(motion->state);
-    delete motion;
+  if (si_->distance(near->state, state) <= 1e-12 || !si_->checkMotion(near->state, state)) {
+    si_->freeState(state);
     return nullptr;
   }
-  ++extend_successes_;
-  motion->q = q_new;
-  motion->parent = near;
-  tree->add(motion);
-  return motion;
+  return trees_.Add(side, near, state, std::move(q_new));
 }
 
 ob::PlannerStatus ApproachPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
   auto* goal = dynamic_cast<ob::GoalSampleableRegion*>(pdef_->getGoal().get());
   if (goal == nullptr) return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
-  const int n = map_.group_size();
-  auto add_root = [&](Tree& tree, const ob::State* st) {
-    auto* m = new Motion;
-    m->state = si_->allocState();
-    si_->copyState(m->state, st);
-    m->q.resize(n);
-    map_.ToGroupValues(st, m->q);
-    tree->add(m);
-  };
-  while (const ob::State* st = pis_.nextStart()) add_root(start_tree_, st);
-  if (start_tree_->size() == 0) return ob::PlannerStatus::INVALID_START;
-  if (goal_tree_->size() == 0) {
-    if (const ob::State* st = pis_.nextGoal(ptc)) add_root(goal_tree_, st);
+  using Trees = BidirectionalTrees;
+  while (const ob::State* st = pis_.nextStart()) trees_.AddRoot(Trees::kStart, st, -1, &map_);
+  if (trees_.size(Trees::kStart) == 0) return ob::PlannerStatus::INVALID_START;
+  if (trees_.size(Trees::kGoal) == 0) {
+    if (const ob::State* st = pis_.nextGoal(ptc)) trees_.AddRoot(Trees::kGoal, st, 0, &map_);
   }
-  if (goal_tree_->size() == 0) return ob::PlannerStatus::INVALID_GOAL;
+  if (trees_.size(Trees::kGoal) == 0) return ob::PlannerStatus::INVALID_GOAL;
   if (!sampler_) sampler_ = si_->allocStateSampler();
-  ob::State* rand_state = si_->allocState();
-  Eigen::VectorXd q_rand(n);
-  iterations_ = extend_calls_ = extend_successes_ = 0;
-  Tree* tree_a = &start_tree_;
-  Tree* tree_b = &goal_tree_;
-  bool solved = false;
-  while (!ptc) {
-    if (max_iterations_ > 0 && iterations_ >= max_iterations_) break;
-    ++iterations_;
-    sampler_->sampleUniform(rand_state);
-    map_.ToGroupValues(rand_state, q_rand);
-    bool reached = false;
-    Motion* q_new = Extend(*tree_a, q_rand, reached);
-    if (q_new != nullptr) {
-      // CONNECT (Alg 4) with the same EXTEND; ptc polled per step.
-      Motion* bridge = nullptr;
-      for (;;) {
-        if (ptc) break;
-        bool hit = false;
-        Motion* m = Extend(*tree_b, q_new->q, hit);
-        if (m == nullptr) break;
-        if (hit) {
-          bridge = m;
-          break;
-        }
-      }
-      if (bridge != nullptr) {
-        Motion* from_start = tree_a == &start_tree_ ? q_new : bridge;
-        Motion* from_goal = tree_a == &start_tree_ ? bridge : q_new;
-        connection_ = {from_start, from_goal};
-        std::vector<Motion*> head;
-        for (Motion* m = from_start; m != nullptr; m = m->parent) head.push_back(m);
-        auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
-        for (auto it = head.rbegin(); it != head.rend(); ++it) path->append((*it)->state);
-        for (Motion* m = from_goal->parent; m != nullptr; m = m->parent) path->append(m->state);
-        pdef_->addSolutionPath(path, false, 0.0, getName());
-        solved = true;
-        break;
-      }
-    }
-    std::swap(tree_a, tree_b);
-  }
-  si_->freeState(rand_state);
-  return solved ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::TIMEOUT;
+  // RRT-Connect (Alg 2) with CONNECT (Alg 4) by the same EXTEND.
+  auto extend = [this](Trees::Side side, const Motion& target, bool& reached) {
+    return Extend(side, target.q, reached);
+  };
+  auto path = trees_.Grow(ptc, {max_iterations_, 0}, Trees::Connection::kGreedy,
+                          Trees::UniformSample(*sampler_, &map_), extend);
+  if (!path) return ob::PlannerStatus::TIMEOUT;
+  pdef_->addSolutionPath(path, false, 0.0, getName());
+  return ob::PlannerStatus::EXACT_SOLUTION;
 }
 
 void ApproachPlanner::getPlannerData(ob::PlannerData& data) const {
   ob::Planner::getPlannerData(data);
-  std::vector<Motion*> motions;
-  if (start_tree_) start_tree_->list(motions);
-  for (const Motion* m : motions) {
-    if (m->parent == nullptr) {
-      data.addStartVertex(ob::PlannerDataVertex(m->state, 1));
-    } else {
-      data.addEdge(ob::PlannerDataVertex(m->parent->state, 1), ob::PlannerDataVertex(m->state, 1));
-    }
-  }
-  motions.clear();
-  if (goal_tree_) goal_tree_->list(motions);
-  for (const Motion* m : motions) {
-    if (m->parent == nullptr) {
-      data.addGoalVertex(ob::PlannerDataVertex(m->state, 2));
-    } else {
-      data.addEdge(ob::PlannerDataVertex(m->state, 2), ob::PlannerDataVertex(m->parent->state, 2));
-    }
-  }
+  trees_.GetPlannerData(data, false);
 }
 
 }  // namespace synergos::planning

@@ -3,27 +3,19 @@
 // (see ompl_bridge.h): included by synergos::planning's sources and by code that drives OMPL itself.
 
 #include <ompl/base/Planner.h>
-#include <ompl/datastructures/NearestNeighbors.h>
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "core/planning/bidirectional_trees.h"
 #include "core/planning/ompl_bridge.h"
 #include "core/planning/planner.h"
 #include "core/synergy/box.h"
 #include "core/synergy/sector_tree.h"
 
 namespace synergos::planning {
-
-/// What the chapter 5 planners report besides OMPL's planner data.
-class PlannerCounters {
- public:
-  virtual ~PlannerCounters() = default;
-  virtual std::uint64_t iterations() const = 0;  ///< outer-loop iterations of the last solve()
-  virtual std::size_t tree_nodes() const = 0;
-};
 
 /// Where χ and θ sit in the planning group, and the B_k of every sector-tree leaf.
 struct ApproachLayout {
@@ -73,20 +65,18 @@ class ApproachPlanner : public ompl::base::Planner, public PlannerCounters {
   void setMaxIterations(unsigned int n) { max_iterations_ = n; }
   unsigned int getMaxIterations() const { return max_iterations_; }
 
-  std::uint64_t iterations() const override { return iterations_; }
-  std::size_t tree_nodes() const override;
+  std::uint64_t iterations() const override { return trees_.stats().iterations; }
+  std::size_t tree_nodes() const override { return trees_.num_nodes(); }
   /// EXTEND calls of the last solve() and how many added a node (the valid motion rate).
-  std::uint64_t extend_calls() const { return extend_calls_; }
-  std::uint64_t extend_successes() const { return extend_successes_; }
+  std::uint64_t extend_calls() const { return trees_.stats().extend_calls; }
+  std::uint64_t extend_successes() const { return trees_.stats().extend_successes; }
 
   /// Algorithm 12 lines 2-5 on group values: q_new from q_near towards q_target. Exposed for tests.
   Eigen::VectorXd Steer(const Eigen::VectorXd& q_near, const Eigen::VectorXd& q_target) const;
 
  private:
-  struct Motion;
-  using Tree = std::shared_ptr<ompl::NearestNeighbors<Motion*>>;
-  Motion* Extend(Tree& tree, const Eigen::VectorXd& target, bool& reached);
-  void FreeMemory();
+  using Motion = BidirectionalTrees::Motion;
+  Motion* Extend(BidirectionalTrees::Side side, const Eigen::VectorXd& target, bool& reached);
 
   const GroupValuesMap& map_;
   std::shared_ptr<const ApproachLayout> layout_;
@@ -95,10 +85,8 @@ class ApproachPlanner : public ompl::base::Planner, public PlannerCounters {
   double base_range_ = 0.3;
   double upper_body_range_ = 1.0;
   unsigned int max_iterations_ = 0;
-  Tree start_tree_, goal_tree_;
+  BidirectionalTrees trees_;
   ompl::base::StateSamplerPtr sampler_;
-  std::uint64_t iterations_ = 0, extend_calls_ = 0, extend_successes_ = 0;
-  std::pair<Motion*, Motion*> connection_{nullptr, nullptr};
 };
 
 /// For planner.cc: checks PlanningRequest::approach (throws as MakeApproachLayout).

@@ -4,8 +4,6 @@
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/goals/GoalStates.h>
-#include <ompl/geometric/PathGeometric.h>
-#include <ompl/tools/config/SelfConfig.h>
 
 #include <algorithm>
 #include <cmath>
@@ -156,19 +154,12 @@ std::shared_ptr<HandArmPlanner> MakeHandArmPlanner(const PlanningRequest& r, con
   return p;
 }
 
-struct HandArmPlanner::Motion {
-  ob::State* state = nullptr;
-  Eigen::VectorXd q;
-  Motion* parent = nullptr;
-  int root = -1;  ///< -1: the start tree; else the goal state index of its tree's root
-};
-
 HandArmPlanner::HandArmPlanner(const ob::SpaceInformationPtr& si, const GroupValuesMap& map,
                                std::vector<int> hand_indices, std::shared_ptr<const synergy::SynergyBox> pregrasp_box,
                                std::vector<std::shared_ptr<const synergy::SynergyBox>> family_boxes,
                                std::vector<int> root_families)
     : ob::Planner(si, "HandArm"), map_(map), hand_(std::move(hand_indices)), pregrasp_box_(std::move(pregrasp_box)),
-      family_boxes_(std::move(family_boxes)), root_families_(std::move(root_families)) {
+      family_boxes_(std::move(family_boxes)), root_families_(std::move(root_families)), trees_(si) {
   specs_.recognizedGoal = ob::GOAL_STATES;
   specs_.multithreaded = false;
   specs_.directed = true;
@@ -177,45 +168,18 @@ HandArmPlanner::HandArmPlanner(const ob::SpaceInformationPtr& si, const GroupVal
                              &HandArmPlanner::getMaxIterations, "0:1000:10000000");
 }
 
-HandArmPlanner::~HandArmPlanner() {
-  FreeMemory();
-}
+HandArmPlanner::~HandArmPlanner() = default;
 
 void HandArmPlanner::setup() {
   ob::Planner::setup();
   // The thesis's |q_target - q_near|: Euclidean in group coordinates (its EXTEND steps measure it).
-  auto distance = [](const Motion* a, const Motion* b) { return (a->q - b->q).norm(); };
-  for (Graph* g : {&start_graph_, &goal_graph_}) {
-    if (!*g) g->reset(ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion*>(this));
-    (*g)->setDistanceFunction(distance);
-  }
-}
-
-void HandArmPlanner::FreeMemory() {
-  std::vector<Motion*> motions;
-  for (Graph* g : {&start_graph_, &goal_graph_}) {
-    if (!*g) continue;
-    motions.clear();
-    (*g)->list(motions);
-    for (Motion* m : motions) {
-      if (m->state != nullptr) si_->freeState(m->state);
-      delete m;
-    }
-  }
+  trees_.Setup(this, [](const Motion* a, const Motion* b) { return (a->q - b->q).norm(); });
 }
 
 void HandArmPlanner::clear() {
   ob::Planner::clear();
   sampler_.reset();
-  FreeMemory();
-  if (start_graph_) start_graph_->clear();
-  if (goal_graph_) goal_graph_->clear();
-  iterations_ = extend_calls_ = extend_successes_ = 0;
-  reached_goal_ = -1;
-}
-
-std::size_t HandArmPlanner::tree_nodes() const {
-  return (start_graph_ ? start_graph_->size() : 0) + (goal_graph_ ? goal_graph_->size() : 0);
+  trees_.Clear();
 }
 
 const synergy::SynergyBox* HandArmPlanner::BoxOfRoot(int root) const {
@@ -225,11 +189,12 @@ const synergy::SynergyBox* HandArmPlanner::BoxOfRoot(int root) const {
   return family_boxes_[static_cast<std::size_t>(family - 1)].get();
 }
 
-HandArmPlanner::Motion* HandArmPlanner::Extend(Graph& graph, const Eigen::VectorXd& target, bool& reached) {
-  ++extend_calls_;
+// Node tags: -1 for the start tree, else the goal state index of the tree's root.
+HandArmPlanner::Motion* HandArmPlanner::Extend(BidirectionalTrees::Side graph, const Eigen::VectorXd& target,
+                                               bool& reached) {
   Motion query;
   query.q = target;
-  Motion* near = graph->nearest(&query);  // line 1
+  Motion* near = trees_.Nearest(graph, query);  // line 1
   Eigen::VectorXd q_new;
   const double d = (target - near->q).norm();
   reached = d <= range_;
@@ -248,108 +213,45 @@ HandArmPlanner::Motion* HandArmPlanner::Extend(Graph& graph, const Eigen::Vector
     q_new = n > range_ ? Eigen::VectorXd(near->q + (range_ / n) * dir) : proj;
   }
   if ((q_new - near->q).norm() <= 1e-12) return nullptr;
-  auto* motion = new Motion;
-  motion->state = si_->allocState();
-  map_.FromGroupValues(q_new, motion->state);
-  if (!si_->checkMotion(near->state, motion->state)) {  // line 7 (limits and collisions)
-    si_->freeState(motion->state);
-    delete motion;
+  ob::State* state = si_->allocState();
+  map_.FromGroupValues(q_new, state);
+  if (!si_->checkMotion(near->state, state)) {  // line 7 (limits and collisions)
+    si_->freeState(state);
     return nullptr;
   }
-  ++extend_successes_;
-  motion->q = std::move(q_new);
-  motion->parent = near;
-  motion->root = near->root;
-  graph->add(motion);  // line 8
-  return motion;
+  return trees_.Add(graph, near, state, std::move(q_new));  // line 8
 }
 
 ob::PlannerStatus HandArmPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
   auto* goals = dynamic_cast<ob::GoalStates*>(pdef_->getGoal().get());
   if (goals == nullptr) return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
-  const int n = map_.group_size();
-  auto add = [&](Graph& g, const ob::State* st, int root) {
-    auto* m = new Motion;
-    m->state = si_->allocState();
-    si_->copyState(m->state, st);
-    m->q.resize(n);
-    map_.ToGroupValues(st, m->q);
-    m->root = root;
-    g->add(m);
-  };
-  while (const ob::State* st = pis_.nextStart()) add(start_graph_, st, -1);  // line 1
-  if (start_graph_->size() == 0) return ob::PlannerStatus::INVALID_START;
-  if (goal_graph_->size() == 0) {  // lines 2-6: every collision-free grasp configuration is a root
+  using Trees = BidirectionalTrees;
+  while (const ob::State* st = pis_.nextStart()) trees_.AddRoot(Trees::kStart, st, -1, &map_);  // line 1
+  if (trees_.size(Trees::kStart) == 0) return ob::PlannerStatus::INVALID_START;
+  if (trees_.size(Trees::kGoal) == 0) {  // lines 2-6: every collision-free grasp configuration is a root
     for (unsigned int i = 0; i < goals->getStateCount(); ++i) {
-      if (si_->isValid(goals->getState(i))) add(goal_graph_, goals->getState(i), static_cast<int>(i));
+      const ob::State* st = goals->getState(i);
+      if (si_->isValid(st)) trees_.AddRoot(Trees::kGoal, st, static_cast<int>(i), &map_);
     }
   }
-  if (goal_graph_->size() == 0) return ob::PlannerStatus::INVALID_GOAL;
+  if (trees_.size(Trees::kGoal) == 0) return ob::PlannerStatus::INVALID_GOAL;
   if (!sampler_) sampler_ = si_->allocStateSampler();
-  ob::State* rand_state = si_->allocState();
-  Eigen::VectorXd q_rand(n);
-  iterations_ = extend_calls_ = extend_successes_ = 0;
-  Graph* a = &start_graph_;
-  Graph* b = &goal_graph_;
-  bool solved = false;
-  while (!ptc && !solved) {  // line 7
-    if (max_iterations_ > 0 && iterations_ >= max_iterations_) break;
-    ++iterations_;
-    sampler_->sampleUniform(rand_state);  // line 8
-    map_.ToGroupValues(rand_state, q_rand);
-    bool reached = false;
-    Motion* q_new = Extend(*a, q_rand, reached);  // lines 9-10
-    Motion* other = nullptr;                      // the node of b that q_new was steered to
-    while (q_new != nullptr) {                    // line 11
-      if (other != nullptr && reached) {          // line 12: V_a ∩ V_b ≠ ∅
-        Motion* from_start = a == &start_graph_ ? q_new : other;
-        Motion* from_goal = a == &start_graph_ ? other : q_new;
-        std::vector<Motion*> head;
-        for (Motion* m = from_start; m != nullptr; m = m->parent) head.push_back(m);
-        auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
-        for (auto it = head.rbegin(); it != head.rend(); ++it) path->append((*it)->state);
-        Motion* m = from_goal->parent;
-        for (; m != nullptr; m = m->parent) {
-          path->append(m->state);
-          if (m->parent == nullptr) reached_goal_ = m->root;
-        }
-        if (from_goal->parent == nullptr) reached_goal_ = from_goal->root;
-        pdef_->addSolutionPath(path, false, 0.0, getName());  // line 13
-        solved = true;
-        break;
-      }
-      if (ptc) break;
-      std::swap(a, b);  // line 15
-      other = q_new;
-      q_new = Extend(*a, other->q, reached);  // lines 16-17
-    }
-    std::swap(a, b);  // line 18
-  }
-  si_->freeState(rand_state);
-  return solved ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::TIMEOUT;  // line 19
+  auto extend = [this](Trees::Side graph, const Motion& target, bool& reached) {
+    return Extend(graph, target.q, reached);
+  };
+  // Lines 7-18: q_rand (line 8), EXTEND towards it (lines 9-10), then the less greedy connection
+  // (lines 11-17).
+  auto path = trees_.Grow(ptc, {max_iterations_, 0}, Trees::Connection::kAlternating,
+                          Trees::UniformSample(*sampler_, &map_), extend);
+  if (!path) return ob::PlannerStatus::TIMEOUT;         // line 19
+  pdef_->addSolutionPath(path, false, 0.0, getName());  // line 13
+  return ob::PlannerStatus::EXACT_SOLUTION;
 }
 
 void HandArmPlanner::getPlannerData(ob::PlannerData& data) const {
   ob::Planner::getPlannerData(data);
-  std::vector<Motion*> motions;
-  if (start_graph_) start_graph_->list(motions);
-  for (const Motion* m : motions) {
-    if (m->parent == nullptr) {
-      data.addStartVertex(ob::PlannerDataVertex(m->state, 1));
-    } else {
-      data.addEdge(ob::PlannerDataVertex(m->parent->state, 1), ob::PlannerDataVertex(m->state, 1));
-    }
-  }
-  motions.clear();
-  if (goal_graph_) goal_graph_->list(motions);
-  for (const Motion* m : motions) {
-    if (m->parent == nullptr) {
-      data.addGoalVertex(ob::PlannerDataVertex(m->state, 2));
-    } else {
-      data.addEdge(ob::PlannerDataVertex(m->state, 2), ob::PlannerDataVertex(m->parent->state, 2));
-    }
-  }
+  trees_.GetPlannerData(data, false);
 }
 
 }  // namespace synergos::planning

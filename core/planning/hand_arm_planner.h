@@ -4,7 +4,6 @@
 // OMPL-facing (see ompl_bridge.h).
 
 #include <ompl/base/Planner.h>
-#include <ompl/datastructures/NearestNeighbors.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -14,6 +13,7 @@
 #include <vector>
 
 #include "core/planning/approach_planner.h"
+#include "core/planning/bidirectional_trees.h"
 #include "core/planning/ompl_bridge.h"
 #include "core/planning/planner.h"
 #include "core/robot/robot_model.h"
@@ -79,19 +79,17 @@ class HandArmPlanner : public ompl::base::Planner, public PlannerCounters {
   void setMaxIterations(unsigned int n) { max_iterations_ = n; }
   unsigned int getMaxIterations() const { return max_iterations_; }
 
-  std::uint64_t iterations() const override { return iterations_; }
-  std::size_t tree_nodes() const override;
-  std::uint64_t extend_calls() const { return extend_calls_; }
-  std::uint64_t extend_successes() const { return extend_successes_; }
+  std::uint64_t iterations() const override { return trees_.stats().iterations; }
+  std::size_t tree_nodes() const override { return trees_.num_nodes(); }
+  std::uint64_t extend_calls() const { return trees_.stats().extend_calls; }
+  std::uint64_t extend_successes() const { return trees_.stats().extend_successes; }
   /// Index into the goal states of the root reached by the last solution, -1 before one.
-  int reached_goal() const { return reached_goal_; }
+  int reached_goal() const { return trees_.reached_root(); }
 
  private:
-  struct Motion;
-  using Graph = std::shared_ptr<ompl::NearestNeighbors<Motion*>>;
-  Motion* Extend(Graph& graph, const Eigen::VectorXd& target, bool& reached);
+  using Motion = BidirectionalTrees::Motion;
+  Motion* Extend(BidirectionalTrees::Side graph, const Eigen::VectorXd& target, bool& reached);
   const synergy::SynergyBox* BoxOfRoot(int root) const;
-  void FreeMemory();
 
   const GroupValuesMap& map_;
   std::vector<int> hand_;
@@ -100,10 +98,8 @@ class HandArmPlanner : public ompl::base::Planner, public PlannerCounters {
   std::vector<int> root_families_;
   double range_ = 1.0;
   unsigned int max_iterations_ = 0;
-  Graph start_graph_, goal_graph_;
+  BidirectionalTrees trees_;  ///< graph a: the start tree; graph b: the trees of the goal roots
   ompl::base::StateSamplerPtr sampler_;
-  std::uint64_t iterations_ = 0, extend_calls_ = 0, extend_successes_ = 0;
-  int reached_goal_ = -1;
 };
 
 /// For planner.cc: checks PlanningRequest::hand_arm against the group and the goal list.

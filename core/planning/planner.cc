@@ -295,9 +295,8 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
     pdef->setStartAndGoalStates(start, goal);
 
     ob::PlannerPtr planner;
-    ZosRrtConnect* zos_planner = nullptr;
     HdRrtStar* hd_planner = nullptr;
-    PlannerCounters* counters = nullptr;  // the chapter 5 planners
+    PlannerCounters* counters = nullptr;  // the bidirectional tree planners (ZOS, chapter 5)
     if (request.planner == kApproach) {
       auto p = MakeApproachPlanner(request, model, group, si, *map, static_cast<unsigned int>(budget));
       counters = p.get();
@@ -316,7 +315,7 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
       auto p = std::make_shared<ZosRrtConnect>(si);
       p->setRange(params.range);
       p->setMaxIterations(static_cast<unsigned int>(budget));
-      zos_planner = p.get();
+      counters = p.get();
       planner = p;
     } else {
       auto p = std::make_shared<og::RRTConnect>(si);
@@ -326,18 +325,15 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
     planner->setProblemDefinition(pdef);
     planner->setup();
     std::int64_t evaluations = 0;
-    // ZOS counts its own iterations; RRTConnect's budget is its termination condition's
+    // The tree planners count their own iterations; RRTConnect's budget is its termination condition's
     // evaluations (one per iteration, plus one for the first goal).
     const auto ptc =
-        TerminationCondition(token, zos || hd_planner != nullptr || counters != nullptr ? 0 : budget, &evaluations);
+        TerminationCondition(token, hd_planner != nullptr || counters != nullptr ? 0 : budget, &evaluations);
     const ob::PlannerStatus status = planner->solve(ptc);
     rep.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
     if (counters != nullptr) {
       rep.iterations = static_cast<std::int64_t>(counters->iterations());
       rep.tree_nodes = static_cast<std::int64_t>(counters->tree_nodes());
-    } else if (zos_planner != nullptr) {
-      rep.iterations = static_cast<std::int64_t>(zos_planner->iterations());
-      rep.tree_nodes = static_cast<std::int64_t>(zos_planner->tree_nodes());
     } else if (hd_planner != nullptr) {
       rep.iterations = static_cast<std::int64_t>(hd_planner->iterations());
       rep.tree_nodes = static_cast<std::int64_t>(hd_planner->tree_nodes());

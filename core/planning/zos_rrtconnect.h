@@ -3,10 +3,11 @@
 // ompl_bridge.h): included by synergos::planning's sources and by code that drives OMPL itself.
 
 #include <ompl/base/Planner.h>
-#include <ompl/datastructures/NearestNeighbors.h>
 
 #include <cstdint>
 #include <memory>
+
+#include "core/planning/bidirectional_trees.h"
 
 namespace synergos::planning {
 
@@ -29,7 +30,7 @@ namespace synergos::planning {
 /// Parameters (declareParam): "range" ε (state-space units; for B_k rad, as z and q distances
 /// agree), 0 = 0.2 x the space's maximum extent (OMPL's rule for RRTConnect); "max_iterations";
 /// "max_tree_nodes".
-class ZosRrtConnect : public ompl::base::Planner {
+class ZosRrtConnect : public ompl::base::Planner, public PlannerCounters {
  public:
   explicit ZosRrtConnect(const ompl::base::SpaceInformationPtr& si);
   ~ZosRrtConnect() override;
@@ -47,31 +48,27 @@ class ZosRrtConnect : public ompl::base::Planner {
   unsigned int getMaxTreeNodes() const { return max_tree_nodes_; }
 
   /// Iterations of Alg 2's loop in the last solve().
-  std::uint64_t iterations() const { return iterations_; }
+  std::uint64_t iterations() const override { return trees_.stats().iterations; }
   /// Nodes in both trees.
-  std::size_t tree_nodes() const;
+  std::size_t tree_nodes() const override { return trees_.num_nodes(); }
+  /// EXTEND calls of the last solve() and how many added a node.
+  std::uint64_t extend_calls() const { return trees_.stats().extend_calls; }
+  std::uint64_t extend_successes() const { return trees_.stats().extend_successes; }
 
  private:
-  struct Motion;
-  using Tree = std::shared_ptr<ompl::NearestNeighbors<Motion*>>;
+  using Motion = BidirectionalTrees::Motion;
 
   /// Alg 3. Returns the new motion, the nearest one itself when it already is q_target, or nullptr
   /// when the step collides. `reached` tells whether q_new = q_target.
-  Motion* Extend(Tree& tree, const ompl::base::State* target, bool& reached);
-  /// Alg 4. Returns the motion at q_bridge, or nullptr.
-  Motion* Connect(Tree& tree, const ompl::base::State* bridge,
-                  const ompl::base::PlannerTerminationCondition& ptc);
-  void FreeMemory();
+  Motion* Extend(BidirectionalTrees::Side tree, const Motion& target, bool& reached);
 
   double range_ = 0.0;
   unsigned int max_iterations_ = 0;
   unsigned int max_tree_nodes_ = 0;
   double step_ = 0.0;  // ε in use
-  Tree start_tree_, goal_tree_;
+  BidirectionalTrees trees_;
   ompl::base::StateSamplerPtr sampler_;
   ompl::base::State* xstate_ = nullptr;
-  std::uint64_t iterations_ = 0;
-  std::pair<Motion*, Motion*> connection_{nullptr, nullptr};
 };
 
 }  // namespace synergos::planning

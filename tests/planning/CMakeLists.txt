@@ -7,8 +7,8 @@ target_include_directories(hd_rrtstar_test SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 synergos_test(NAME fos_planners_test SOURCES fos_planners_test.cc
   DEPS synergos::planning synergos::scene ${OMPL_LIBRARIES} Threads::Threads)
 target_include_directories(fos_planners_test SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-# Chapter 5 planners (approach, hand-arm multi-goal) and shortcutting; drive OMPL directly for the
-# planners' EXTEND and parameters.
-synergos_test(NAME chapter5_planners_test SOURCES chapter5_planners_test.cc
+# Chapter 5 planners (approach, hand-arm multi-goal), the trees they share with ZOS-RRTConnect, and
+# shortcutting; drive OMPL directly for the planners' EXTEND and parameters.
+synergos_test(NAME chapter5_planners_test SOURCES chapter5_planners_test.cc bidirectional_trees_test.cc
   DEPS synergos::planning synergos::scene ${OMPL_LIBRARIES} Threads::Threads)
 target_include_directories(chapter5_planners_test SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
