@@ -11,7 +11,6 @@ add_library(synergos_server STATIC
   convert.cc
   scene_registry.cc
   model_registry.cc
-  scene_edits.cc
   robot_service.cc
   scene_service.cc
   synergies_service.cc
@@ -27,14 +26,13 @@ add_library(synergos_server STATIC
   server.cc)
 add_library(synergos::server ALIAS synergos_server)
 target_include_directories(synergos_server PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_include_directories(synergos_server SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(synergos_server PRIVATE SYNERGOS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(synergos_server
   PUBLIC synergos::proto_api synergos::robot synergos::scene synergos::collision synergos::synergy
          synergos::synergy_storage synergos::common gRPC::grpc++ gRPC::grpc++_reflection
   PRIVATE synergos::ik synergos::planning synergos::tasks synergos::demo synergos::mapping synergos::learning
           synergos::execution synergos::trajectory
-          nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES} Threads::Threads)
+          nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(synergosd main.cc)
 target_compile_definitions(synergosd PRIVATE SYNERGOS_DEFAULT_ROBOTS_DIR="${SYNERGOS_ROBOTS_DIR}")

@@ -4,11 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/collision/self_filter.h"
 #include "core/common/check.h"
 #include "core/common/error.h"
 #include "core/robot/kinematics.h"
 #include "server/convert.h"
-#include "server/scene_edits.h"
 #include "server/services.h"
 
 namespace synergos::server {
@@ -317,7 +317,9 @@ grpc::ServerUnaryReactor* SceneService::InsertPointCloud(grpc::CallbackServerCon
         throw InvalidArgument("octree", "'" + name + "' is an attached object, not an octree");
       }
       std::vector<Eigen::Vector3d> kept =
-          r.keep_robot_points() ? points : RemoveRobotPoints(current.World(), state, points, padding, &on_robot);
+          r.keep_robot_points()
+              ? points
+              : collision::RemoveRobotPoints(current.World(), state, points, padding, &on_robot);
       call.CheckStop();
       out.set_points_inserted(kept.size());
       return SceneRegistry::Next{
@@ -364,7 +366,7 @@ grpc::ServerUnaryReactor* SceneService::ClearRegion(grpc::CallbackServerContext*
           if (!targets.empty() && std::find(targets.begin(), targets.end(), o->name) == targets.end()) continue;
           std::size_t n = 0;
           const Eigen::Isometry3d world_from_octree = o->pose * o->shapes[0].pose;
-          auto octree = ClearOctreeBox(*o->shapes[0].geometry->octree, world_from_octree, lo, hi, &n);
+          auto octree = o->shapes[0].geometry->octree->WithBoxCleared(world_from_octree, lo, hi, &n);
           call.CheckStop();
           if (n == 0) continue;
           cleared += n;

@@ -110,6 +110,45 @@ std::shared_ptr<const Octree> Octree::WithPointCloud(const std::vector<Eigen::Ve
   return std::make_shared<Octree>(std::move(copy));
 }
 
+std::shared_ptr<const Octree> Octree::WithBoxCleared(const Eigen::Isometry3d& world_from_octree,
+                                                     const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                                                     std::size_t* cleared) const {
+  const octomap::OcTree& source = *tree_;
+  auto copy = std::make_shared<octomap::OcTree>(source);
+  const double res = copy->getResolution();
+  const float free_value = copy->getClampingThresMinLog();
+  std::vector<octomap::point3d> to_clear;
+  auto inside = [&](const Eigen::Vector3d& local) {
+    const Eigen::Vector3d w = world_from_octree * local;
+    return (w.array() >= lo.array()).all() && (w.array() <= hi.array()).all();
+  };
+  for (auto it = source.begin_leafs(); it != source.end_leafs(); ++it) {
+    if (!source.isNodeOccupied(*it)) continue;
+    const double size = it.getSize();
+    const octomap::point3d c = it.getCoordinate();
+    if (size <= res * 1.5) {
+      if (inside(Eigen::Vector3d(c.x(), c.y(), c.z()))) to_clear.push_back(c);
+      continue;
+    }
+    // A pruned leaf spanning several voxels: visit its finest voxels.
+    const int n = static_cast<int>(std::lround(size / res));
+    const double start = -0.5 * size + 0.5 * res;
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        for (int k = 0; k < n; ++k) {
+          const Eigen::Vector3d p(c.x() + start + i * res, c.y() + start + j * res, c.z() + start + k * res);
+          if (inside(p)) to_clear.emplace_back(p.x(), p.y(), p.z());
+        }
+      }
+    }
+  }
+  for (const octomap::point3d& p : to_clear) copy->setNodeValue(p, free_value, true);
+  copy->updateInnerOccupancy();
+  copy->prune();
+  if (cleared) *cleared = to_clear.size();
+  return std::make_shared<Octree>(std::move(copy));
+}
+
 double Octree::resolution() const { return tree_->getResolution(); }
 
 std::size_t Octree::NumOccupied() const {

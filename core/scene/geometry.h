@@ -47,6 +47,13 @@ class Octree {
                                                const Eigen::Vector3d& sensor_origin,
                                                double max_range = -1.0) const;
 
+  /// A copy of this octree (whose frame is `world_from_octree`) with every occupied voxel whose
+  /// centre lies in the world box [lo, hi] set free; `cleared` (optional) counts them, in voxels of
+  /// the finest resolution (a pruned leaf counts each finest voxel it spans inside the box).
+  std::shared_ptr<const Octree> WithBoxCleared(const Eigen::Isometry3d& world_from_octree,
+                                               const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                                               std::size_t* cleared = nullptr) const;
+
   double resolution() const;
   /// Number of occupied leaf voxels.
   std::size_t NumOccupied() const;

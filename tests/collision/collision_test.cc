@@ -12,6 +12,7 @@
 
 #include "core/collision/collision_checker.h"
 #include "core/collision/collision_world.h"
+#include "core/collision/self_filter.h"
 #include "core/common/error.h"
 #include "core/robot/kinematics.h"
 
@@ -779,6 +780,61 @@ TEST_F(Madar, WrongSizeAndNaNStatesAreNamed) {
     EXPECT_NE(std::string(e.what()).find("element 5"), std::string::npos) << e.what();
   }
   EXPECT_THROW(world_->GroupPairs("tentacle"), NotFound);
+}
+
+// ---- self filter (RemoveRobotPoints) ----------------------------------------------------------------
+
+/// The points of `points` that RemoveRobotPoints keeps at 0.02 m padding, and how many it removed.
+std::pair<std::vector<Eigen::Vector3d>, std::size_t> SelfFiltered(
+    const CollisionWorldPtr& world, const Eigen::VectorXd& state,
+    const std::vector<Eigen::Vector3d>& points) {
+  std::size_t removed = 99;
+  std::vector<Eigen::Vector3d> kept = RemoveRobotPoints(world, state, points, 0.02, &removed);
+  return {kept, removed};
+}
+
+TEST(SelfFilter, RemovesPointsWithinThePaddingOfEachPrimitive) {
+  const auto world = CollisionWorld::Build(Probe(), Scene::Empty());
+  // Post: a cylinder r 0.05 over z 0..1 (round, not a box: (0.06, 0.06) is 0.035 m off it), its rim
+  // rounded by the padding.
+  // Arm at yaw 0: a capsule r 0.05 along x 0..1 at z 1. Slider at 3: a sphere r 0.1 at (3, 0, 2).
+  const std::vector<Eigen::Vector3d> near = {{0.069, 0, 0.5}, {0, 0, -0.019},  {0.06, 0, -0.01},
+                                             {1.069, 0, 1.0}, {0.5, 0, 1.069}, {3, 0, 2.119}};
+  const std::vector<Eigen::Vector3d> far = {{0.071, 0, 0.5},    {0.06, 0.06, 0.5}, {0, 0, -0.021},
+                                            {0.065, 0, -0.015}, {1.071, 0, 1.0},   {0.5, 0, 1.071},
+                                            {3, 0, 2.121}};
+  for (const auto& p : near)
+    EXPECT_EQ(SelfFiltered(world, ProbeState(0, 3), {p}).second, 1u) << p.transpose();
+  for (const auto& p : far) EXPECT_EQ(SelfFiltered(world, ProbeState(0, 3), {p}).second, 0u) << p.transpose();
+  // Without the count: the kept points come back in their order.
+  const std::vector<Eigen::Vector3d> mixed = {far[0], near[0], far[1], near[1], far[2]};
+  const std::vector<Eigen::Vector3d> kept = RemoveRobotPoints(world, ProbeState(0, 3), mixed, 0.02);
+  ASSERT_EQ(kept.size(), 3u);
+  EXPECT_EQ(kept[0], far[0]);
+  EXPECT_EQ(kept[1], far[1]);
+  EXPECT_EQ(kept[2], far[2]);
+}
+
+TEST(SelfFilter, FollowsTheRobotStateAndAttachedObjects) {
+  const auto model = Probe();
+  const auto bare = CollisionWorld::Build(model, Scene::Empty());
+  // The arm turned +90 degrees reaches y 1.05; the slider moved to x = -3.
+  const Eigen::Vector3d tip(0, 1.069, 1.0), ball(3, 0, 2.119);
+  EXPECT_EQ(SelfFiltered(bare, ProbeState(M_PI / 2, 3), {tip, ball}).second, 2u);
+  EXPECT_EQ(SelfFiltered(bare, ProbeState(0, -3), {tip, ball}).second, 0u);
+  // A 0.3 m box held at the arm's tip spans x 0.95..1.25 at yaw 0.
+  auto held = std::make_shared<Object>();
+  held->name = "held";
+  held->pose.translation() << 1.1, 0.0, 0.0;
+  held->shapes.push_back(ObjectShape{Geometry::Box({0.3, 0.3, 0.3}), Eigen::Isometry3d::Identity()});
+  const auto holding =
+      CollisionWorld::Build(model, Scene::Empty()->Apply({SceneChange::AttachNew(held, "arm", {})}));
+  const Eigen::Vector3d by_box(1.26, 0.16, 1.0), past_box(1.28, 0.0, 1.0);
+  EXPECT_EQ(SelfFiltered(bare, ProbeState(0, 3), {by_box}).second, 0u);
+  EXPECT_EQ(SelfFiltered(holding, ProbeState(0, 3), {by_box, past_box}).second, 1u);
+  EXPECT_EQ(SelfFiltered(holding, ProbeState(0, 3), {past_box}).first.size(), 1u);
+  // Turned away, the box goes with the arm.
+  EXPECT_EQ(SelfFiltered(holding, ProbeState(M_PI, 3), {by_box}).second, 0u);
 }
 
 }  // namespace

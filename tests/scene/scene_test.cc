@@ -194,5 +194,48 @@ TEST(Scene, PointCloudInsertCreatesAndExtendsAnOctree) {
   EXPECT_THROW(s3->Apply({SceneChange::InsertPointCloud("camera_map", bad, {0, 0, 0})}), InvalidArgument);
 }
 
+TEST(Octree, WithBoxClearedFreesTheVoxelsOfAWorldBox) {
+  auto tree = std::make_shared<octomap::OcTree>(0.1);
+  for (double x : {0.05, 0.15, 0.25, 0.35}) tree->updateNode(x, 0.05, 0.05, true);  // a row of 4 voxels
+  for (double x : {1.05, 1.15}) {  // a 2 x 2 x 2 block of one octant: pruned into one 0.2 m leaf
+    for (double y : {1.05, 1.15}) {
+      for (double z : {1.05, 1.15}) tree->updateNode(x, y, z, true);
+    }
+  }
+  tree->prune();
+  bool pruned = false;
+  for (auto it = tree->begin_leafs(); it != tree->end_leafs(); ++it) pruned = pruned || it.getSize() > 0.15;
+  ASSERT_TRUE(pruned);
+  const Octree octree(tree);
+  ASSERT_EQ(octree.NumOccupied(), 5u);
+  Eigen::Isometry3d world_from_octree = Eigen::Isometry3d::Identity();
+  world_from_octree.translation() << 0, 0, 1;  // the octree frame 1 m up
+
+  std::size_t cleared = 99;
+  auto row = octree.WithBoxCleared(world_from_octree, {0.2, 0.0, 1.0}, {0.4, 0.1, 1.1}, &cleared);
+  EXPECT_EQ(cleared, 2u);
+  EXPECT_EQ(row->NumOccupied(), 3u);
+  EXPECT_TRUE(row->IsOccupied({0.15, 0.05, 0.05}));
+  EXPECT_FALSE(row->IsOccupied({0.25, 0.05, 0.05}));
+  EXPECT_FALSE(row->IsOccupied({0.35, 0.05, 0.05}));
+  EXPECT_TRUE(octree.IsOccupied({0.25, 0.05, 0.05}));  // the source is untouched
+  EXPECT_EQ(octree.NumOccupied(), 5u);
+
+  // Half of the pruned leaf: its finest voxels count one by one.
+  auto half = octree.WithBoxCleared(world_from_octree, {1.0, 1.0, 2.0}, {1.1, 1.2, 2.2}, &cleared);
+  EXPECT_EQ(cleared, 4u);
+  EXPECT_FALSE(half->IsOccupied({1.05, 1.05, 1.05}));
+  EXPECT_FALSE(half->IsOccupied({1.05, 1.15, 1.15}));
+  EXPECT_TRUE(half->IsOccupied({1.15, 1.05, 1.05}));
+  EXPECT_TRUE(half->IsOccupied({1.15, 1.15, 1.15}));
+  EXPECT_EQ(half->NumOccupied(), 4u + 4u);
+
+  // The same box in the octree's own frame misses everything (it lies 1 m lower in the world).
+  auto none =
+      octree.WithBoxCleared(Eigen::Isometry3d::Identity(), {0.2, 0.0, 1.0}, {0.4, 0.1, 1.1}, &cleared);
+  EXPECT_EQ(cleared, 0u);
+  EXPECT_EQ(none->NumOccupied(), 5u);
+}
+
 }  // namespace
 }  // namespace synergos::scene

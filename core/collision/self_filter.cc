@@ -1,13 +1,12 @@
-#include "server/scene_edits.h"
-
-#include <octomap/OcTree.h>
+#include "core/collision/self_filter.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "core/collision/collision_checker.h"
+#include "core/collision/primitive_tests.h"
 
-namespace synergos::server {
+namespace synergos::collision {
 namespace {
 
 // A primitive in world coordinates, for point tests.
@@ -21,16 +20,14 @@ struct Solid {
   bool Near(const Eigen::Vector3d& world_point, double pad) const {
     const Eigen::Vector3d p = world_to_local * world_point;
     switch (kind) {
-      case kSphere: return p.norm() <= radius + pad;
+      case kSphere:
+        return p.norm() <= radius + pad;
       case kBox: {
         const Eigen::Vector3d excess = (p.cwiseAbs() - half).cwiseMax(0.0);
         return excess.norm() <= pad;
       }
-      case kCylinder: {
-        const double radial = std::max(0.0, std::hypot(p.x(), p.y()) - radius);
-        const double axial = std::max(0.0, std::abs(p.z()) - half_length);
-        return std::hypot(radial, axial) <= pad;
-      }
+      case kCylinder:
+        return PointCylinderDistance(p, radius, half_length) <= pad;
       case kCapsule: {
         const double z = std::clamp(p.z(), -half_length, half_length);
         return (p - Eigen::Vector3d(0, 0, z)).norm() <= radius + pad;
@@ -44,8 +41,14 @@ Solid FromRobotShape(const robot::Shape& s, const Eigen::Isometry3d& world_from_
   Solid solid;
   Eigen::Isometry3d world_from_shape = world_from_link * s.origin;
   switch (s.type) {
-    case robot::ShapeType::kSphere: solid.kind = Solid::kSphere; solid.radius = s.size.x(); break;
-    case robot::ShapeType::kBox: solid.kind = Solid::kBox; solid.half = 0.5 * s.size; break;
+    case robot::ShapeType::kSphere:
+      solid.kind = Solid::kSphere;
+      solid.radius = s.size.x();
+      break;
+    case robot::ShapeType::kBox:
+      solid.kind = Solid::kBox;
+      solid.half = 0.5 * s.size;
+      break;
     case robot::ShapeType::kCylinder:
       solid.kind = Solid::kCylinder;
       solid.radius = s.size.x();
@@ -57,7 +60,7 @@ Solid FromRobotShape(const robot::Shape& s, const Eigen::Isometry3d& world_from_
       solid.half_length = 0.5 * s.size.y();
       break;
     case robot::ShapeType::kMesh: {
-      // HACK: robot meshes are tested by a sphere around the link origin scaled by the mesh scale;
+      // Robot meshes are tested by a sphere around the shape origin scaled by the mesh scale;
       // MADAR's collision model has no meshes (docs/madar.md).
       solid.kind = Solid::kSphere;
       solid.radius = s.size.maxCoeff();
@@ -71,8 +74,14 @@ Solid FromRobotShape(const robot::Shape& s, const Eigen::Isometry3d& world_from_
 Solid FromSceneGeometry(const scene::Geometry& g, const Eigen::Isometry3d& world_from_shape) {
   Solid solid;
   switch (g.type) {
-    case scene::GeometryType::kBox: solid.kind = Solid::kBox; solid.half = 0.5 * g.size; break;
-    case scene::GeometryType::kSphere: solid.kind = Solid::kSphere; solid.radius = g.radius; break;
+    case scene::GeometryType::kBox:
+      solid.kind = Solid::kBox;
+      solid.half = 0.5 * g.size;
+      break;
+    case scene::GeometryType::kSphere:
+      solid.kind = Solid::kSphere;
+      solid.radius = g.radius;
+      break;
     case scene::GeometryType::kCylinder:
       solid.kind = Solid::kCylinder;
       solid.radius = g.radius;
@@ -102,11 +111,10 @@ Solid FromSceneGeometry(const scene::Geometry& g, const Eigen::Isometry3d& world
 
 }  // namespace
 
-std::vector<Eigen::Vector3d> RemoveRobotPoints(const collision::CollisionWorldPtr& world,
-                                               const Eigen::VectorXd& state,
+std::vector<Eigen::Vector3d> RemoveRobotPoints(const CollisionWorldPtr& world, const Eigen::VectorXd& state,
                                                const std::vector<Eigen::Vector3d>& points, double padding,
                                                std::size_t* removed) {
-  collision::CollisionChecker checker(world);
+  CollisionChecker checker(world);
   const std::vector<Eigen::Isometry3d>& poses = checker.LinkPoses(state);
   const robot::RobotModel& robot = world->robot();
   std::vector<Solid> solids;
@@ -114,7 +122,8 @@ std::vector<Eigen::Vector3d> RemoveRobotPoints(const collision::CollisionWorldPt
     for (const robot::Shape& s : robot.links()[l].collision) solids.push_back(FromRobotShape(s, poses[l]));
   }
   for (const scene::AttachedObjectPtr& a : world->scene()->attached()) {
-    const Eigen::Isometry3d world_from_object = poses[static_cast<std::size_t>(robot.FindLink(a->link))] * a->object->pose;
+    const Eigen::Isometry3d world_from_object =
+        poses[static_cast<std::size_t>(robot.FindLink(a->link))] * a->object->pose;
     for (const scene::ObjectShape& s : a->object->shapes) {
       solids.push_back(FromSceneGeometry(*s.geometry, world_from_object * s.pose));
     }
@@ -123,7 +132,8 @@ std::vector<Eigen::Vector3d> RemoveRobotPoints(const collision::CollisionWorldPt
   kept.reserve(points.size());
   std::size_t n_removed = 0;
   for (const Eigen::Vector3d& p : points) {
-    const bool on_robot = std::any_of(solids.begin(), solids.end(), [&](const Solid& s) { return s.Near(p, padding); });
+    const bool on_robot =
+        std::any_of(solids.begin(), solids.end(), [&](const Solid& s) { return s.Near(p, padding); });
     if (on_robot) {
       ++n_removed;
     } else {
@@ -134,44 +144,4 @@ std::vector<Eigen::Vector3d> RemoveRobotPoints(const collision::CollisionWorldPt
   return kept;
 }
 
-std::shared_ptr<const scene::Octree> ClearOctreeBox(const scene::Octree& octree,
-                                                    const Eigen::Isometry3d& world_from_octree,
-                                                    const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-                                                    std::size_t* cleared) {
-  const octomap::OcTree& source = *octree.tree();
-  auto copy = std::make_shared<octomap::OcTree>(source);
-  const double res = copy->getResolution();
-  const float free_value = copy->getClampingThresMinLog();
-  std::vector<octomap::point3d> to_clear;
-  auto inside = [&](const Eigen::Vector3d& local) {
-    const Eigen::Vector3d w = world_from_octree * local;
-    return (w.array() >= lo.array()).all() && (w.array() <= hi.array()).all();
-  };
-  for (auto it = source.begin_leafs(); it != source.end_leafs(); ++it) {
-    if (!source.isNodeOccupied(*it)) continue;
-    const double size = it.getSize();
-    const octomap::point3d c = it.getCoordinate();
-    if (size <= res * 1.5) {
-      if (inside(Eigen::Vector3d(c.x(), c.y(), c.z()))) to_clear.push_back(c);
-      continue;
-    }
-    // A pruned leaf spanning several voxels: visit its finest voxels.
-    const int n = static_cast<int>(std::lround(size / res));
-    const double start = -0.5 * size + 0.5 * res;
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < n; ++j) {
-        for (int k = 0; k < n; ++k) {
-          const Eigen::Vector3d p(c.x() + start + i * res, c.y() + start + j * res, c.z() + start + k * res);
-          if (inside(p)) to_clear.emplace_back(p.x(), p.y(), p.z());
-        }
-      }
-    }
-  }
-  for (const octomap::point3d& p : to_clear) copy->setNodeValue(p, free_value, true);
-  copy->updateInnerOccupancy();
-  copy->prune();
-  if (cleared) *cleared = to_clear.size();
-  return std::make_shared<scene::Octree>(std::shared_ptr<const octomap::OcTree>(std::move(copy)));
-}
-
-}  // namespace synergos::server
+}  // namespace synergos::collision
