@@ -35,98 +35,20 @@ void ControllerStream::OnReadDone(bool ok) {
   } else {
     engine_->OnMessage(this, in_);
   }
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
-  if (!finishing_) StartRead(&in_);  // no operation may start after Finish
-}
-
-void ControllerStream::OnWriteDone(bool ok) {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
-  writing_ = false;
-  if (!ok) {
-    closed_ = true;
-    pending_.clear();
-  }
-  WriteNextLocked();
+  std::lock_guard<std::recursive_mutex> lock(writer_.mutex());
+  if (!writer_.finishing()) StartRead(&in_);  // no operation may start after Finish
 }
 
 void ControllerStream::Send(v1::ServerMessage message) {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
-  if (closed_ || finishing_) return;
-  pending_.push_back(std::move(message));
-  WriteNextLocked();
-}
-
-void ControllerStream::End(const grpc::Status& status) {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
-  if (finishing_) return;
-  finishing_ = true;
-  final_status_ = status;
-  WriteNextLocked();
-}
-
-void ControllerStream::WriteNextLocked() {
-  if (writing_ || finished_) return;
-  if (!pending_.empty()) {
-    current_ = std::move(pending_.front());
-    pending_.pop_front();
-    writing_ = true;
-    StartWrite(&current_);
-    return;
-  }
-  if (finishing_) {
-    finished_ = true;
-    Finish(final_status_);
-  }
-}
-
-void WatchStream::OnWriteDone(bool ok) {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
-  writing_ = false;
-  if (!ok) {
-    broken_ = true;
-    pending_.clear();
-  }
-  WriteNextLocked();
+  if (!closed_) writer_.Push(std::move(message));
 }
 
 void WatchStream::Push(v1::ExecutionEvent event, bool last) {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
-  if (finishing_) return;
-  if (!broken_) {
-    if (!pending_.empty() && pending_.back().status().state() == event.status().state()) {
-      pending_.back() = std::move(event);
-    } else {
-      pending_.push_back(std::move(event));
-    }
-  }
-  if (last) {
-    finishing_ = true;
-    final_status_ = grpc::Status::OK;
-  }
-  WriteNextLocked();
-}
-
-void WatchStream::End(const grpc::Status& status) {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
-  if (finishing_) return;
-  finishing_ = true;
-  final_status_ = status;
-  WriteNextLocked();
-}
-
-void WatchStream::WriteNextLocked() {
-  if (writing_ || finished_) return;
-  if (!pending_.empty() && !broken_) {
-    current_ = std::move(pending_.front());
-    pending_.pop_front();
-    writing_ = true;
-    StartWrite(&current_);
-    return;
-  }
-  if (finishing_) {
-    finished_ = true;
-    Finish(final_status_);
-  }
+  const auto state = event.status().state();
+  std::lock_guard<std::recursive_mutex> lock(writer_.mutex());
+  writer_.Push(std::move(event),
+               [state](const v1::ExecutionEvent& waiting) { return waiting.status().state() == state; });
+  if (last) writer_.End(grpc::Status::OK);
 }
 
 }  // namespace synergos::server

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
-#include <deque>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -23,6 +22,7 @@
 #include "server/goals.h"
 #include "server/model_selection.h"
 #include "server/services.h"
+#include "server/stream_writer.h"
 
 namespace synergos::server {
 namespace {
@@ -699,15 +699,7 @@ class PlanStream final : public grpc::ServerWriteReactor<v1::PlanEvent> {
   void Release() {
     if (refs_.fetch_sub(1) == 1) delete this;
   }
-  void OnWriteDone(bool ok) override {
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
-    writing_ = false;
-    if (!ok) {
-      broken_ = true;
-      pending_.clear();
-    }
-    WriteNextLocked();
-  }
+  void OnWriteDone(bool ok) override { writer_.OnWriteDone(ok); }
 
   void SetPhase(Phase phase, int running) {
     phase_ = phase;
@@ -726,14 +718,9 @@ class PlanStream final : public grpc::ServerWriteReactor<v1::PlanEvent> {
   /// The last act on this stream: the result event (status OK) and Finish.
   void End(const grpc::Status& status, v1::PlanEvent* result) {
     Ticker().Remove(this);
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
-    if (status.ok() && result != nullptr && !broken_) {
-      FillHeader(*result);
-      pending_.push_back(std::move(*result));
-    }
-    finishing_ = true;
-    final_status_ = status;
-    WriteNextLocked();
+    const bool with_result = status.ok() && result != nullptr;
+    if (with_result) FillHeader(*result);
+    writer_.End(status, with_result ? result : nullptr);
   }
 
  private:
@@ -743,37 +730,12 @@ class PlanStream final : public grpc::ServerWriteReactor<v1::PlanEvent> {
     e.mutable_header()->set_server_time_s(std::chrono::duration<double>(Clock::now() - call.received).count());
   }
   void Push(v1::PlanEvent e) {
-    std::lock_guard<std::recursive_mutex> lock(mutex_);
-    if (broken_ || finishing_) return;
     FillHeader(e);
     // One progress event waiting is enough: a newer one replaces it.
-    if (!pending_.empty() && pending_.back().has_progress()) {
-      pending_.back() = std::move(e);
-    } else {
-      pending_.push_back(std::move(e));
-    }
-    WriteNextLocked();
-  }
-  void WriteNextLocked() {
-    if (writing_ || finished_) return;
-    if (!pending_.empty()) {
-      current_ = std::move(pending_.front());
-      pending_.pop_front();
-      writing_ = true;
-      StartWrite(&current_);
-      return;
-    }
-    if (finishing_) {
-      finished_ = true;
-      Finish(final_status_);
-    }
+    writer_.Push(std::move(e), [](const v1::PlanEvent& waiting) { return waiting.has_progress(); });
   }
 
-  std::recursive_mutex mutex_;
-  std::deque<v1::PlanEvent> pending_;
-  v1::PlanEvent current_;
-  bool writing_ = false, broken_ = false, finishing_ = false, finished_ = false;
-  grpc::Status final_status_;
+  StreamWriter<PlanStream, v1::PlanEvent> writer_{this};
   std::atomic<Phase> phase_{v1::PlanEvent::Progress::QUEUED};
   std::atomic<int> running_{0};
   std::atomic<int> refs_{2};
