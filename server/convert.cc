@@ -1,6 +1,8 @@
 #include "server/convert.h"
 
 #include <cmath>
+#include <exception>
+#include <string>
 #include <unordered_set>
 
 #include "core/common/check.h"
@@ -12,6 +14,30 @@ namespace synergos::server {
 double FiniteValue(double v, const std::string& field) {
   RequireFinite(v, field);
   return v;
+}
+
+double ParseNumber(const std::string& text, const std::string& field) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v)) {
+    throw InvalidArgument(field, "expected a finite number, got '" + text.substr(0, 64) + "'");
+  }
+  return v;
+}
+
+bool IsCarriedBy(const robot::RobotModel& robot, int link, int ancestor) {
+  for (int l = link; l >= 0;) {
+    if (l == ancestor) return true;
+    const int j = robot.links()[static_cast<std::size_t>(l)].parent_joint;
+    if (j < 0) return false;
+    l = robot.joints()[static_cast<std::size_t>(j)].parent_link;
+  }
+  return false;
 }
 
 Eigen::Vector3d VectorFromProto(const v1::Vector3& v, const std::string& field) {

@@ -51,5 +51,11 @@ int FindLink(const robot::RobotModel& robot, const std::string& name, const std:
 
 /// @throws InvalidArgument naming `field` unless finite.
 double FiniteValue(double v, const std::string& field);
+/// A number given as text (string-valued options): the whole text must be one finite number.
+/// @throws InvalidArgument naming `field` otherwise.
+double ParseNumber(const std::string& text, const std::string& field);
+
+/// True when `link` is `ancestor` or moves with it (lies below it in the kinematic tree).
+bool IsCarriedBy(const robot::RobotModel& robot, int link, int ancestor);
 
 }  // namespace synergos::server

@@ -10,21 +10,12 @@
 #include "core/tasks/random.h"
 #include "core/tasks/sampling.h"
 #include "core/tasks/task_file.h"
+#include "server/convert.h"
 
 namespace synergos::server {
 namespace {
 
 constexpr double kTwoPi = 2.0 * M_PI;
-
-bool IsCarriedBy(const robot::RobotModel& robot, int link, int ancestor) {
-  for (int l = link; l >= 0;) {
-    if (l == ancestor) return true;
-    const int j = robot.links()[static_cast<std::size_t>(l)].parent_joint;
-    if (j < 0) return false;
-    l = robot.joints()[static_cast<std::size_t>(j)].parent_link;
-  }
-  return false;
-}
 
 const robot::Group* FindGroupOrNull(const robot::RobotModel& robot, const std::string& name) {
   for (const robot::Group& g : robot.groups()) {

@@ -66,20 +66,6 @@ std::string Lower(std::string s) {
   return s;
 }
 
-double ParseNumber(const std::string& text, const std::string& field) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v)) {
-    throw InvalidArgument(field, "expected a finite number, got '" + text.substr(0, 64) + "'");
-  }
-  return v;
-}
-
 // One pose goal as a flange target.
 FlangeTarget PoseGoalTarget(const robot::RobotModelPtr& robot, const scene::Scene& scene, const v1::PoseGoal& g,
                             const Eigen::VectorXd& state, const std::string& field) {

@@ -38,20 +38,6 @@ bool ParseBool(const std::string& text, const std::string& field) {
   throw InvalidArgument(field, "expected true or false, got '" + text.substr(0, 64) + "'");
 }
 
-double ParseDouble(const std::string& text, const std::string& field) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v)) {
-    throw InvalidArgument(field, "expected a finite number, got '" + text.substr(0, 64) + "'");
-  }
-  return v;
-}
-
 v1::FrameFailure ToProto(mapping::FailureReason r) {
   switch (r) {
     case mapping::FailureReason::kNone: return v1::FRAME_FAILURE_NONE;
@@ -166,21 +152,21 @@ MappingSetup MappingFromProto(const v1::MappingOptions& o, const std::string& fi
       else if (value == "mobile") s.params.base_mode = mapping::BaseMode::kMobile;
       else throw InvalidArgument(f, "expected fixed_given, fixed_optimised or mobile, got '" + value + "'");
     } else if (key == "base_x") {
-      s.params.base_pose.x() = ParseDouble(value, f);
+      s.params.base_pose.x() = ParseNumber(value, f);
     } else if (key == "base_y") {
-      s.params.base_pose.y() = ParseDouble(value, f);
+      s.params.base_pose.y() = ParseNumber(value, f);
     } else if (key == "base_yaw") {
-      s.params.base_pose.z() = ParseDouble(value, f);
+      s.params.base_pose.z() = ParseNumber(value, f);
     } else if (key == "rho") {
-      s.params.rho = ParseDouble(value, f);
+      s.params.rho = ParseNumber(value, f);
     } else if (key == "robot_arm_length_m") {
-      s.params.robot_arm_length_m = ParseDouble(value, f);
+      s.params.robot_arm_length_m = ParseNumber(value, f);
     } else if (key == "base_jump_threshold_m") {
-      s.params.base_jump_threshold_m = ParseDouble(value, f);
+      s.params.base_jump_threshold_m = ParseNumber(value, f);
     } else if (key == "allow_relaxation") {
       s.params.allow_relaxation = ParseBool(value, f);
     } else if (key == "max_evaluations") {
-      s.params.max_evaluations = static_cast<int>(ParseDouble(value, f));
+      s.params.max_evaluations = static_cast<int>(ParseNumber(value, f));
     } else if (key == "seed_state") {
       s.params.seed_state = value;
     } else {

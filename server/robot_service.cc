@@ -105,16 +105,6 @@ std::string ArmSide(const robot::RobotModel& robot, const robot::Group& group) {
   return sides[0];
 }
 
-bool IsCarriedBy(const robot::RobotModel& robot, int link, int ancestor) {
-  for (int l = link; l >= 0;) {
-    if (l == ancestor) return true;
-    const int j = robot.links()[static_cast<std::size_t>(l)].parent_joint;
-    if (j < 0) return false;
-    l = robot.joints()[static_cast<std::size_t>(j)].parent_link;
-  }
-  return false;
-}
-
 }  // namespace
 
 const RobotEntry& ServerState::Robot(const std::string& name) const {
