@@ -1,13 +1,12 @@
 #include "core/mapping/hand_mapper.h"
 
-#include <nlopt.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "core/common/check.h"
 #include "core/common/error.h"
+#include "core/mapping/minimise.h"
 
 namespace synergos::mapping {
 namespace {
@@ -209,53 +208,28 @@ HandMapping HandMapper::Map(const std::vector<double>& human, const Eigen::Vecto
     for (int f = 0; f < kMappedFingers; ++f) c += (tips[f] - target[f]).squaredNorm();
     return std::sqrt(c / kMappedFingers);
   };
-  const double start_cost = FingertipCost(out.q, target);
   out.fingertip_error_start_m = tip_rms(out.q);
   out.fingertip_error_m = out.fingertip_error_start_m;
   if (!params_.fingertip_mapping) return out;
 
-  struct Data {
-    const HandMapper* self;
-    const Fingertips* target;
-    Eigen::VectorXd hand;
-    double best;
-    std::vector<double> best_x;
-  } data{this, &target, out.q, start_cost, {}};
-  std::vector<double> x(5), lb(5), ub(5);
+  std::vector<double> x(5), lb(5), ub(5), step(5);
   for (int k = 0; k < 5; ++k) {
     const int g = fingertip_joints_[k];
     x[k] = out.q[g];
     lb[k] = lower_[g];
     ub[k] = upper_[g];
+    step[k] = std::min(0.2, 0.25 * (ub[k] - lb[k]));
   }
-  data.best_x = x;
-  nlopt::opt opt(nlopt::LN_BOBYQA, 5);
-  opt.set_lower_bounds(lb);
-  opt.set_upper_bounds(ub);
-  opt.set_xtol_abs(params_.xtol_rad);
-  opt.set_maxeval(params_.max_evaluations);
-  std::vector<double> step(5);
-  for (int k = 0; k < 5; ++k) step[k] = std::min(0.2, 0.25 * (ub[k] - lb[k]));
-  opt.set_initial_step(step);
-  opt.set_min_objective(
-      [](unsigned n, const double* v, double*, void* p) {
-        auto* d = static_cast<Data*>(p);
-        for (unsigned k = 0; k < n; ++k) d->hand[d->self->fingertip_joints_[k]] = v[k];
-        const double c = d->self->FingertipCost(d->hand, *d->target);
-        if (c < d->best) {
-          d->best = c;
-          d->best_x.assign(v, v + n);
-        }
-        return c;
+  Eigen::VectorXd hand = out.q;
+  double best = 0.0;
+  const std::vector<double> best_x = Minimise(
+      x, lb, ub, step, params_.max_evaluations, params_.xtol_rad,
+      [&](const double* v) {
+        for (int k = 0; k < 5; ++k) hand[fingertip_joints_[k]] = v[k];
+        return FingertipCost(hand, target);
       },
-      &data);
-  double value = 0.0;
-  try {
-    opt.optimize(x, value);
-  } catch (const std::exception&) {
-    // NOTE: roundoff-limited or stopped runs still leave the best point seen in data.best_x.
-  }
-  for (int k = 0; k < 5; ++k) out.q[fingertip_joints_[k]] = data.best_x[k];
+      best);
+  for (int k = 0; k < 5; ++k) out.q[fingertip_joints_[k]] = best_x[k];
   out.fingertip_error_m = tip_rms(out.q);
   return out;
 }
