@@ -34,27 +34,14 @@ std::string Slurp(const std::string& path) {
 Result RunCli(const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
   static const std::string dir = test::MakeTempDir("synergos-cli-test");
   const std::string out_path = dir + "/stdout", err_path = dir + "/stderr";
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    ::dup2(out, STDOUT_FILENO);
-    ::dup2(err, STDERR_FILENO);
+  std::vector<std::string> all = {SYNERGOS_CLI_PATH};
+  all.insert(all.end(), args.begin(), args.end());
+  Result r;
+  r.code = test::RunCaptured(all, out_path, err_path, [&] {
     ::unsetenv("SYNERGOS_SERVER");
     ::unsetenv("SYNERGOS_TOKEN");
     for (const std::string& e : env) ::putenv(const_cast<char*>(e.c_str()));
-    std::vector<std::string> all = {SYNERGOS_CLI_PATH};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  });
   r.out = Slurp(out_path);
   r.err = Slurp(err_path);
   return r;

@@ -73,14 +73,7 @@ class SimProcess {
     std::vector<std::string> args = {
         SYNERGOS_CONTROLLER_SIM_PATH, "--server", server, "--id", id, "--log", log_, "-q"};
     args.insert(args.end(), extra.begin(), extra.end());
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      std::vector<char*> argv;
-      for (std::string& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
+    pid_ = test::Spawn(std::move(args));
   }
   ~SimProcess() { Stop(); }
   /// SIGTERM (if still running) and the exit code.
@@ -94,7 +87,7 @@ class SimProcess {
     int status = 0;
     ::waitpid(pid_, &status, 0);
     pid_ = -1;
-    exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    exit_code_ = test::ExitCode(status);
     return exit_code_;
   }
   std::vector<json> Log() const {

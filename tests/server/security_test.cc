@@ -39,27 +39,13 @@ struct Outcome {
 // Runs `args` (argv[0] is the program) with stdout and stderr captured.
 Outcome RunProgram(const std::vector<std::string>& args, const std::string& dir) {
   const std::string out_path = dir + "/stdout", err_path = dir + "/stderr";
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    ::dup2(out, STDOUT_FILENO);
-    ::dup2(err, STDERR_FILENO);
+  Outcome r;
+  r.code = test::RunCaptured(args, out_path, err_path, [] {
     for (const char* v : {"SYNERGOS_SERVER", "SYNERGOS_TOKEN", "SYNERGOS_TOKEN_FILE", "SYNERGOS_CA",
                           "SYNERGOS_CERT", "SYNERGOS_KEY"}) {
       ::unsetenv(v);
     }
-    std::vector<std::string> all = args;
-    std::vector<char*> argv;
-    for (std::string& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  Outcome r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  });
   r.out = Slurp(out_path);
   r.err = Slurp(err_path);
   return r;

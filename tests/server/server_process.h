@@ -3,6 +3,7 @@
 // back from --port-file) and waits until its health service reports SERVING. The environment variable
 // SYNERGOS_TEST_SYNERGOSD names a replacement taking synergosd's flags (tests/deploy: the image).
 
+#include <fcntl.h>
 #include <grpcpp/grpcpp.h>
 #include <signal.h>
 #include <sys/types.h>
@@ -12,6 +13,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -29,6 +31,42 @@ inline std::string MakeTempDir(const std::string& tag) {
   const char* dir = ::mkdtemp(buf.data());
   if (dir == nullptr) throw std::runtime_error("mkdtemp failed");
   return dir;
+}
+
+/// Starts the program `args[0]` with `args` as its argv; returns the child's pid. `in_child` runs in
+/// the child before the program starts (redirections, environment).
+inline pid_t Spawn(std::vector<std::string> args, const std::function<void()>& in_child = nullptr) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (in_child) in_child();
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+/// A waitpid status as a shell reports it: the exit code, or 128 + the signal that ended it.
+inline int ExitCode(int status) {
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+/// Runs `args` to its end with stdout and stderr written to the files `out_path` and `err_path`;
+/// `in_child` as for Spawn (after the redirection). Returns ExitCode.
+inline int RunCaptured(std::vector<std::string> args, const std::string& out_path,
+                       const std::string& err_path, const std::function<void()>& in_child = nullptr) {
+  const pid_t pid = Spawn(std::move(args), [&] {
+    const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    ::dup2(out, STDOUT_FILENO);
+    ::dup2(err, STDERR_FILENO);
+    if (in_child) in_child();
+  });
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return ExitCode(status);
 }
 
 /// How a test reaches its server: the listening address and the channel of the readiness check (and
@@ -53,14 +91,7 @@ class ServerProcess {
     std::vector<std::string> args = {binary, "--listen", options.listen, "--port-file", port_file,
                                      "--models-dir", models_dir, "--log-level", "warn"};
     args.insert(args.end(), extra.begin(), extra.end());
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      std::vector<char*> argv;
-      for (std::string& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
+    pid_ = Spawn(std::move(args));
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (port_ == 0) {
       if (std::chrono::steady_clock::now() > deadline) throw std::runtime_error("synergosd did not start");
@@ -105,7 +136,7 @@ class ServerProcess {
     int status = 0;
     ::waitpid(pid_, &status, 0);
     pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return ExitCode(status);
   }
 
   /// The loopback address of the bound port (also for a server listening on every interface).
