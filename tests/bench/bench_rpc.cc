@@ -27,50 +27,12 @@
 #include "synergos/v1/planning.grpc.pb.h"
 #include "synergos/v1/scene.grpc.pb.h"
 #include "tests/bench/bench.h"
+#include "tests/bench/bench_server.h"
 
 namespace {
 
 namespace v1 = synergos::v1;
 using Clock = std::chrono::steady_clock;
-
-class Server {
- public:
-  Server() {
-    char dir[] = "/tmp/synergos-bench-rpc-XXXXXX";
-    if (::mkdtemp(dir) == nullptr) throw std::runtime_error("mkdtemp failed");
-    dir_ = dir;
-    const std::string port_file = dir_ + "/port";
-    std::vector<std::string> args = {SYNERGOSD_PATH, "--listen", "127.0.0.1:0", "--port-file", port_file,
-                                     "--models-dir", dir_, "--log-level", "warn", "--queue-limit", "128"};
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      std::vector<char*> argv;
-      for (std::string& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    const auto deadline = Clock::now() + std::chrono::seconds(60);
-    while (port_ == 0) {
-      if (Clock::now() > deadline) throw std::runtime_error("synergosd did not start");
-      std::ifstream in(port_file);
-      in >> port_;
-      if (port_ == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  }
-  ~Server() {
-    ::kill(pid_, SIGTERM);
-    int status = 0;
-    ::waitpid(pid_, &status, 0);
-    std::system(("rm -rf '" + dir_ + "'").c_str());
-  }
-  std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
-
- private:
-  std::string dir_;
-  pid_t pid_ = -1;
-  int port_ = 0;
-};
 
 void Deadline(grpc::ClientContext& ctx, double s) {
   ctx.set_deadline(std::chrono::system_clock::now() +
@@ -117,7 +79,7 @@ int RunRpcBench(const std::vector<std::string>& args) {
     }
     if (args[i] == "--plans") plans = std::max(4, std::atoi(args[i + 1].c_str()));
   }
-  Server server;
+  synergos::bench::SynergosdProcess server({"--queue-limit", "128"});
   auto channel = grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials());
   auto scene = v1::Scene::NewStub(channel);
   auto planning = v1::Planning::NewStub(channel);

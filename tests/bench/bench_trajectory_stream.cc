@@ -25,6 +25,7 @@
 #include "core/robot/robot_model.h"
 #include "synergos/v1/execution.grpc.pb.h"
 #include "tests/bench/bench.h"
+#include "tests/bench/bench_server.h"
 
 namespace synergos::bench {
 namespace {
@@ -42,45 +43,6 @@ double Percentile(std::vector<double> v, double p) {
       std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())) - 1));
   return v[i];
 }
-
-class StreamServer {
- public:
-  StreamServer() {
-    char dir[] = "/tmp/synergos-bench-stream-XXXXXX";
-    if (::mkdtemp(dir) == nullptr) throw std::runtime_error("mkdtemp failed");
-    dir_ = dir;
-    const std::string port_file = dir_ + "/port";
-    std::vector<std::string> args = {SYNERGOSD_PATH, "--listen", "127.0.0.1:0", "--port-file", port_file,
-                                     "--models-dir", dir_,       "--log-level", "warn"};
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      std::vector<char*> argv;
-      for (std::string& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    const double give_up = Now() + 60;
-    while (port_ == 0) {
-      if (Now() > give_up) throw std::runtime_error("synergosd did not start");
-      std::ifstream in(port_file);
-      in >> port_;
-      if (port_ == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  }
-  ~StreamServer() {
-    ::kill(pid_, SIGTERM);
-    int status = 0;
-    ::waitpid(pid_, &status, 0);
-    std::system(("rm -rf '" + dir_ + "'").c_str());
-  }
-  std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
-
- private:
-  std::string dir_;
-  pid_t pid_ = -1;
-  int port_ = 0;
-};
 
 }  // namespace
 
@@ -102,7 +64,7 @@ int RunStreamJitterBench(const std::vector<std::string>& args) {
   const robot::NamedState& ns = model->FindNamedState("ready");
   model->SetGroupValues(model->FindGroup(ns.group), ns.values, ready);
 
-  StreamServer server;
+  synergos::bench::SynergosdProcess server;
   auto channel = grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials());
   if (!channel->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(30))) {
     std::fprintf(stderr, "stream bench: cannot connect to synergosd\n");
