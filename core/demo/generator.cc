@@ -155,6 +155,27 @@ Recording GenerateBimanual(const tasks::Task& task, const Subject& subject, int 
   const double speed = rng.Uniform(0.9, 1.15);
   ArmPlan arms[2] = {RestingArm(subject, Side::kLeft, rng), RestingArm(subject, Side::kRight, rng)};
   for (const tasks::Grasp& g : task.grasps) arms[g.hand == tasks::Hand::kLeft ? 0 : 1].has_hand = true;
+  const bool from_start = task.demonstration.begin == "start";
+  if (from_start) {
+    // The thesis's Table 4.2 queries start with the objects grasped: each hand begins at its
+    // start-set grasp, closed on the object, and the recording is the task motion alone.
+    for (int h = 0; h < 2; ++h) {
+      const tasks::HandTarget& target = poses.start.hand(h == 0 ? tasks::Hand::kLeft : tasks::Hand::kRight);
+      if (!target.present) continue;
+      ArmPlan held(to_human(target.hand_world));
+      held.swivel_base = arms[h].swivel_base;
+      held.has_hand = arms[h].has_hand;
+      if (!target.grasp.empty()) {
+        std::vector<JointKey> keys;
+        AppendGraspKeys(keys, target.type, 0.0, 1.0, 0.5, rng, params.hand_noise);
+        held.hand_keys = {{0.0, keys.back().q}};
+      } else {
+        held.hand_keys = arms[h].hand_keys;
+      }
+      held.grasp = target.grasp;
+      arms[h] = held;
+    }
+  }
   double t = params.rest_s;
   for (const tasks::DemoPhase& phase : task.demonstration.phases) {
     const tasks::SetPoses& set = phase.to == "start" ? poses.start : poses.goal;
@@ -209,6 +230,9 @@ Recording GenerateBimanual(const tasks::Task& task, const Subject& subject, int 
   Label(rec, task.name, subject, std::to_string(rep), task.file_sha256, seed);
   rec.notes.push_back("task file " + TaskFileName(task) + " (" + task.thesis + ")");
   rec.notes.push_back("objects placed at random in the task's areas; goal sampled from its goal constraint set");
+  if (from_start) {
+    rec.notes.push_back("begins with the objects grasped at the start set's hand poses (demonstration begin: start)");
+  }
   for (int h = 0; h < 2; ++h) {
     if (!arms[h].has_hand) rec.notes.push_back(std::string("no ") + (h == 0 ? "left" : "right") + " hand joint angles");
   }

@@ -152,6 +152,10 @@ struct DemonstrationSpec {
   /// "bimanual" (phases), "free_movement" (goal-set hand poses as random targets), "approach"
   /// (walk from the start base to the goal base, then reach), or "none".
   std::string style = "none";
+  /// bimanual: where a recording begins — "rest" (the arms hang; the first phase reaches the
+  /// objects) or "start" (each hand already holds its start-set grasp, as the thesis's Table 4.2
+  /// queries start: the recording is the task motion alone). Default "rest".
+  std::string begin = "rest";
   std::vector<DemoPhase> phases;
   int targets = 10;                                    ///< free_movement: targets per recording
   double duration_lo = 0.8, duration_hi = 1.3;         ///< free_movement: s per movement

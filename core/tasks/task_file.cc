@@ -452,13 +452,20 @@ class TaskParser {
 
   void ParseDemonstration(const Json& j, Task& task) {
     const std::string where = "demonstration";
-    CheckKeys(j, {"style", "phases", "targets", "duration_s", "walk_speed_mps", "reach_start_fraction",
+    CheckKeys(j, {"style", "begin", "phases", "targets", "duration_s", "walk_speed_mps", "reach_start_fraction",
                   "reach_duration_s"},
               where);
     DemonstrationSpec& d = task.demonstration;
     d.style = String(j, "style", where, true);
     if (d.style != "bimanual" && d.style != "free_movement" && d.style != "approach" && d.style != "none") {
       Fail(Join(where, "style"), "expected bimanual, free_movement, approach or none, got \"" + d.style + "\"");
+    }
+    if (j.contains("begin")) {
+      d.begin = String(j, "begin", where, true);
+      if (d.begin != "rest" && d.begin != "start") {
+        Fail(Join(where, "begin"), "expected \"rest\" or \"start\", got \"" + d.begin + "\"");
+      }
+      if (d.style != "bimanual") Fail(Join(where, "begin"), "only a bimanual demonstration has a begin");
     }
     if (j.contains("phases")) {
       const Json& ps = j["phases"];

@@ -212,7 +212,7 @@ TEST(Generator, WristsStartAndEndAtRest) {
       // The wrist moves somewhere in between.
       double max_speed = 0;
       for (std::size_t k = 0; k + 1 < n; ++k) max_speed = std::max(max_speed, (w[k + 1] - w[k]).norm() / dt);
-      EXPECT_GT(max_speed, 0.2);
+      EXPECT_GT(max_speed, 0.05);  // Pouring's glass hand moves only a few centimetres
       EXPECT_LT(max_speed, 3.0);
     }
   }
@@ -225,6 +225,25 @@ TEST(Generator, AssemblyHandsCloseWithTheirGraspTypes) {
   // At the end the left hand holds the can with a medium wrap: near its template.
   const Eigen::VectorXd end = r.left.hand.angles.bottomRows(1).transpose();
   EXPECT_LT((end - GraspPostureTemplate("medium_wrap")).cwiseAbs().maxCoeff(), 5 * 0.06);
+}
+
+// The Table 4.2 tasks (demonstration begin "start") are the task motion alone: the hands begin
+// closed on their objects at the start set's grasps, away from the resting posture.
+TEST(Generator, TableTasksBeginWithTheObjectsGrasped) {
+  const Subject& s = FindSubject("P50M");
+  const Recording r = GenerateTaskDemonstration(Load("assembly"), s, 0, GeneratorParams{});
+  const Eigen::VectorXd first = r.left.hand.angles.topRows(1).transpose();
+  EXPECT_LT((first - GraspPostureTemplate("medium_wrap")).cwiseAbs().maxCoeff(), 5 * 0.06);
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    const Eigen::Vector3d rest = RestHandPose(s, side).translation();
+    EXPECT_GT((r.arm(side).wrist.values.front() - rest).norm(), 0.2);
+  }
+  bool noted = false;
+  for (const std::string& n : r.notes) noted = noted || n.find("begins with the objects grasped") != std::string::npos;
+  EXPECT_TRUE(noted);
+  // The bookshelf grasp still begins at rest.
+  const Recording b = GenerateTaskDemonstration(Load("bookshelf_grasp"), s, 0, GeneratorParams{});
+  EXPECT_LT((b.right.wrist.values.front() - RestHandPose(s, Side::kRight).translation()).norm(), 0.05);
 }
 
 TEST(Generator, MirroredFreeMovement) {

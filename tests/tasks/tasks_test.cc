@@ -158,7 +158,7 @@ TEST(Sampling, AssemblyGoalIsPreAssembly) {
     const Eigen::Vector3d box_axis = box.linear().col(2), can_axis = can.linear().col(2);
     EXPECT_NEAR(box_axis.dot(can_axis), 1.0, 1e-12);  // coaxial
     const Eigen::Vector3d d = can.translation() - box.translation();
-    EXPECT_NEAR(d.dot(box_axis), 0.13, 1e-12);
+    EXPECT_NEAR(d.dot(box_axis), 0.17, 1e-12);  // the can 0.06 m above the opening
     EXPECT_NEAR((d - d.dot(box_axis) * box_axis).norm(), 0.0, 1e-12);
   }
 }
@@ -171,7 +171,8 @@ TEST(Sampling, PouringOpeningAboveTheGlass) {
     const Eigen::Isometry3d glass = p.goal.objects.at("glass");
     const Eigen::Isometry3d bottle = p.goal.objects.at("bottle");
     EXPECT_NEAR(glass.linear()(2, 2), 1.0, 1e-12);  // vertical
-    EXPECT_NEAR(glass.translation().z(), 0.75 + 0.06, 1e-12);  // resting on the table
+    // held 0.10 m above its place on the table (docs/tasks.md: MADAR's wrist clears the table)
+    EXPECT_NEAR(glass.translation().z(), 0.75 + 0.06 + 0.10, 1e-12);
     const Eigen::Vector3d opening = bottle * Eigen::Vector3d(0, 0, 0.125);
     const Eigen::Vector3d rel = opening - glass.translation();
     EXPECT_NEAR(std::hypot(rel.x(), rel.y()), 0.0, 1e-12);
