@@ -185,7 +185,9 @@ FlangeTarget FlangeTargetOfLink(const robot::RobotModelPtr& model, const scene::
 }
 
 TaskSets SampleTaskSets(const robot::RobotModelPtr& model, const robot::Group& group, const tasks::Task& task,
-                        const Eigen::VectorXd& state, int draws, std::uint64_t seed) {
+                        const Eigen::VectorXd& state, int draws, std::uint64_t seed,
+                        const Eigen::VectorXd* branch_reference,
+                        const std::function<bool(const Eigen::VectorXd&)>& accept) {
   const robot::RobotModel& robot = *model;
   const std::vector<std::string> arms = GroupArms(robot, group);
   robot::Kinematics kin(model);
@@ -217,13 +219,28 @@ TaskSets SampleTaskSets(const robot::RobotModelPtr& model, const robot::Group& g
       return;
     }
     std::string reason;
-    const std::vector<Eigen::VectorXd> solved = SolveFlangeTargets(model, targets, state, 1, &reason);
-    if (solved.empty()) {
-      ++unreachable;
-      if (sets.first_reason.empty()) sets.first_reason = reason;
+    // The reference differs from the state in the targeted arms only, whose joints the IK
+    // replaces: the base (and so the world targets) and every other coordinate are the state's.
+    Eigen::VectorXd nearest_to = state;
+    if (branch_reference != nullptr) {
+      if (branch_reference->size() != state.size()) {
+        throw InvalidArgument("branch_reference", "expected a full state of " + std::to_string(state.size()) +
+                                                      " coordinates, got " + std::to_string(branch_reference->size()));
+      }
+      for (const FlangeTarget& t : targets) {
+        const robot::Group& arm = robot.FindGroup(t.side + "_arm");
+        robot.SetGroupValues(arm, robot.GetGroupValues(arm, *branch_reference), nearest_to);
+      }
+    }
+    const std::vector<Eigen::VectorXd> solved =
+        SolveFlangeTargets(model, targets, nearest_to, accept ? std::size_t{64} : std::size_t{1}, &reason);
+    for (const Eigen::VectorXd& q : solved) {
+      if (accept && !accept(q)) continue;
+      out.push_back(robot.GetGroupValues(group, q));
       return;
     }
-    out.push_back(robot.GetGroupValues(group, solved.front()));
+    ++unreachable;
+    if (sets.first_reason.empty()) sets.first_reason = solved.empty() ? reason : "no IK solution accepted";
   };
   for (int i = 0; i < draws; ++i) {
     const tasks::TaskPoses poses = tasks::SampleTaskPoses(task, rng);

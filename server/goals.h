@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -47,7 +48,10 @@ FlangeTarget FlangeTargetOfLink(const robot::RobotModelPtr& robot, const scene::
 /// The start and goal sets of a task, as group configurations over `state`: `draws` queries of
 /// SampleTaskPoses (seeded with `seed`), each side's flange target (relative to the robot base,
 /// placed on the base of `state`) solved by IK; a draw whose targets cannot be reached is skipped
-/// for that set. A set without hand targets is `state`'s group values alone.
+/// for that set. A set without hand targets is `state`'s group values alone. Of each target's IK
+/// solutions (all combinations of the arms' branches) the one nearest to `branch_reference` is
+/// taken (full state; null: `state`), e.g. a human-like posture so that every draw uses the arms'
+/// human-like branch; with `accept`, the nearest one it accepts (full state), e.g. collision-free.
 struct TaskSets {
   std::vector<Eigen::VectorXd> start, goal;  ///< group order
   int draws = 0;
@@ -55,7 +59,9 @@ struct TaskSets {
   std::string first_reason;  ///< why the first skipped draw was skipped
 };
 TaskSets SampleTaskSets(const robot::RobotModelPtr& robot, const robot::Group& group, const tasks::Task& task,
-                        const Eigen::VectorXd& state, int draws, std::uint64_t seed);
+                        const Eigen::VectorXd& state, int draws, std::uint64_t seed,
+                        const Eigen::VectorXd* branch_reference = nullptr,
+                        const std::function<bool(const Eigen::VectorXd&)>& accept = nullptr);
 
 /// Loads `<robots_dir>/<robot>/tasks/<name>.json`. @throws NotFound naming `field`; InvalidArgument
 /// for a malformed name (anything but [A-Za-z0-9_-]).

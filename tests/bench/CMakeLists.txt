@@ -14,6 +14,7 @@ add_executable(synergos-bench
   bench_trajectory_stream.cc
   bench_thesis.cc
   experiment_log.cc
+  task_world.cc
 )
 target_include_directories(synergos-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(synergos-bench PRIVATE synergos::common synergos::ik synergos::synergy)
@@ -39,4 +40,12 @@ if(SYNERGOS_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/thesis_smoke.sh $<TARGET_FILE:synergos-bench>
                    ${PROJECT_SOURCE_DIR}/robots ${CMAKE_CURRENT_BINARY_DIR}/thesis_smoke)
   set_tests_properties(thesis_harness_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS bench)
+endif()
+
+# The thesis task queries (Table 4.2): task files, their worlds and the own-synergy plan (seconds).
+if(SYNERGOS_BUILD_TESTS)
+  synergos_test(NAME task_queries_test SOURCES task_queries_test.cc task_world.cc
+    DEPS synergos::tasks synergos::synergy_storage synergos::server synergos::planning synergos::scene
+         synergos::collision Threads::Threads)
+  target_include_directories(task_queries_test PRIVATE ${PROJECT_SOURCE_DIR})
 endif()

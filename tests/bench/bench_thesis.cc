@@ -61,6 +61,7 @@
 #include "server/goals.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/experiment_log.h"
+#include "tests/bench/task_world.h"
 #include "tests/planning/fos_examples.h"
 #include "tests/planning/planar_arm.h"
 
@@ -215,77 +216,6 @@ std::vector<std::pair<std::string, std::string>> RequestSettings(const planning:
 
 // ---- Table 4.2: ZOS-RRTConnect on the thesis tasks ------------------------------------------
 
-// The links carried by `link` (itself included): the hand of a flange.
-std::vector<std::string> LinksCarriedBy(const robot::RobotModel& robot, const std::string& link) {
-  const int root = robot.FindLink(link);
-  std::vector<std::string> out;
-  for (std::size_t i = 0; i < robot.links().size(); ++i) {
-    for (int l = static_cast<int>(i); l >= 0;) {
-      if (l == root) {
-        out.push_back(robot.links()[i].name);
-        break;
-      }
-      const int j = robot.links()[static_cast<std::size_t>(l)].parent_joint;
-      if (j < 0) break;
-      l = robot.joints()[static_cast<std::size_t>(j)].parent_link;
-    }
-  }
-  return out;
-}
-
-// The task's world: its scene without the task's objects (their poses are sampled per query, one
-// world serves every query), the grasped objects attached to the flanges at their grasp (the
-// thesis: "the manipulated objects are considered to be firmly grasped ... part of the last arm
-// links"), the hand's links allowed to touch them.
-struct TaskWorld {
-  tasks::Task task;
-  collision::CollisionWorldPtr world;
-  std::vector<std::string> attached;
-};
-
-TaskWorld BuildTaskWorld(const Madar& m, const std::string& task_name) {
-  TaskWorld tw;
-  tw.task = tasks::LoadTask(m.robots + "/madar/tasks/" + task_name + ".json");
-  const tasks::Task& task = tw.task;
-  const scene::ScenePtr loaded = scene::Scene::Load(task.scene_path);
-  std::vector<scene::SceneChange> changes;
-  tasks::TaskRng rng(7);
-  const tasks::TaskPoses poses = tasks::SampleTaskPoses(task, rng);
-  std::set<std::string> handled;
-  for (tasks::Hand hand : {tasks::Hand::kLeft, tasks::Hand::kRight}) {
-    const tasks::HandTarget& target = poses.start.hand(hand);
-    if (!target.present || target.grasp.empty()) continue;
-    const tasks::Grasp* grasp = task.FindGrasp(target.grasp);
-    const tasks::TaskObject* object = task.FindObject(grasp->object);
-    const std::string flange = std::string(tasks::HandName(hand)) + "_flange";
-    const Eigen::Isometry3d link_pose = target.flange_world.inverse() * poses.start.objects.at(object->name);
-    const std::vector<std::string> touch = LinksCarriedBy(*m.model, flange);
-    if (object->in_scene) {
-      changes.push_back(scene::SceneChange::Attach(object->scene_object, flange, link_pose, touch));
-    } else {
-      auto o = std::make_shared<scene::Object>();
-      o->name = object->name;
-      o->pose = link_pose;
-      const tasks::ShapeSpec& s = object->shape;
-      scene::ObjectShape shape;
-      shape.geometry = s.type == "box"        ? scene::Geometry::Box(s.size)
-                       : s.type == "cylinder" ? scene::Geometry::Cylinder(s.radius, s.length)
-                                              : scene::Geometry::Sphere(s.radius);
-      o->shapes.push_back(shape);
-      changes.push_back(scene::SceneChange::AttachNew(o, flange, touch));
-    }
-    handled.insert(object->in_scene ? object->scene_object : object->name);
-    tw.attached.push_back(object->name + " on " + flange);
-  }
-  // The table scene holds the objects of every table task at nominal places inside the other
-  // tasks' areas: only the furniture stays.
-  for (const scene::ObjectPtr& o : loaded->objects()) {
-    if (o->name != "table" && !handled.count(o->name)) changes.push_back(scene::SceneChange::Remove(o->name));
-  }
-  tw.world = collision::CollisionWorld::Build(m.model, loaded->Apply(changes));
-  return tw;
-}
-
 struct TaskConfig {
   std::string label;
   std::string model;  // "" = no synergies (RRTConnect in C, the query selection with the task's own box)
@@ -402,7 +332,7 @@ struct TargetFigures {
 Experiment Table42Task(Madar& m, const Options& opt, planning::ThreadPool& pool, const std::string& task_name,
                        TargetFigures* target) {
   const Clock::time_point t0 = Clock::now();
-  const TaskWorld tw = BuildTaskWorld(m, task_name);
+  const TaskWorld tw = BuildTaskWorld(m.model, m.robots, task_name);
   const robot::Group& arms = m.model->FindGroup("arms");
   planning::MotionPlanner planner(tw.world, pool);
   const auto reference = m.Tree("free_movement");
@@ -419,8 +349,8 @@ Experiment Table42Task(Madar& m, const Options& opt, planning::ThreadPool& pool,
       "Task `" + task_name + "` (" + tw.task.thesis + "), scene `" + tw.task.scene +
       "` without the task's objects; grasped objects attached to the flanges (" + attached +
       "), the hands allowed to touch them. Per run: N_c = 100 task draws (start and goal object poses) "
-      "turned "
-      "into arm configurations by closed-form IK (timed as `sampling`), the query procedure keeps n_c = 10, "
+      "turned into arm configurations by closed-form IK, per draw the collision-free branch nearest to the own "
+      "B_k's mean (the human-like branch; timed as `sampling`), the query procedure keeps n_c = 10, "
       "10 instances race on the 2-thread pool, the first success wins. Every configuration of a run gets the "
       "same draws and the same seed; \"no synergies\" is OMPL's RRTConnect in the full 12-D space, its "
       "queries selected with the task's own B_k (the same queries as ZOS), and once without a box (the first "
@@ -444,10 +374,13 @@ Experiment Table42Task(Madar& m, const Options& opt, planning::ThreadPool& pool,
     p.thesis = configs[c].thesis;
   }
   collision::CollisionChecker contact_checker(tw.world);
+  planning::GroupChecker sampling_checker(tw.world, "arms", m.home, 0.02);
   for (int run = 0; run < e.runs_per_planner; ++run) {
     const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
     const Clock::time_point ts = Clock::now();
-    const server::TaskSets sets = server::SampleTaskSets(m.model, arms, tw.task, m.home, 100, seed);
+    // N_c draws; each draw's collision-free IK branches nearest to the own B_k's mean
+    // (SampleTable42Sets).
+    const server::TaskSets sets = SampleTable42Sets(m.model, tw, *own_box, 100, seed, sampling_checker);
     const double sampling = Since(ts);
     // The robot's state: home, or (when the grasped objects touch the body at home) the first start
     // configuration that is free at contact.
@@ -1056,7 +989,7 @@ Experiment Table410Case(Madar& m, const Options& opt, planning::ThreadPool& pool
   const Clock::time_point t0 = Clock::now();
   const std::string task_name = which == 3 ? "bottle" : "assembly";
   const std::string field_name = which == 1 ? "assembly" : "free_movement";
-  const TaskWorld tw = BuildTaskWorld(m, task_name);
+  const TaskWorld tw = BuildTaskWorld(m.model, m.robots, task_name);
   const robot::Group& arms = m.model->FindGroup("arms");
   const auto tree = m.Tree(field_name);
   const auto h_reference = m.Tree("free_movement");

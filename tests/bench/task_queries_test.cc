@@ -1,0 +1,179 @@
+// Tests of the thesis task queries (Table 4.2, docs/experiments.md): the start and goal sets of the
+// Assembly, Pouring, Box and Bottle task files, drawn as in the experiments (N_c draws through the
+// closed-form IK, server/goals.h), give arm configurations that are collision-free in the task's
+// world (grasped objects attached, the table), the branch filter changes only the branch, and a
+// Table 4.2 plan with the task's own synergies (Box) solves deterministically.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/collision/collision_checker.h"
+#include "core/planning/group_checker.h"
+#include "core/planning/planner.h"
+#include "core/planning/thread_pool.h"
+#include "core/robot/kinematics.h"
+#include "core/robot/robot_model.h"
+#include "core/synergy/box.h"
+#include "core/synergy/storage.h"
+#include "server/goals.h"
+#include "tests/bench/task_world.h"
+
+namespace synergos::bench {
+namespace {
+
+const std::string kRobots = SYNERGOS_TEST_ROBOTS_DIR;
+
+robot::RobotModelPtr Madar() {
+  static const robot::RobotModelPtr model =
+      robot::RobotModel::Load(kRobots + "/madar/madar.urdf", kRobots + "/madar/madar.groups.xml");
+  return model;
+}
+
+std::shared_ptr<const synergy::SynergyBox> Box(const std::string& name) {
+  const synergy::SynergyModel m = synergy::LoadModel(kRobots + "/madar/models/" + name + ".synm");
+  return std::make_shared<const synergy::SynergyBox>(m.zero_order->Box());
+}
+
+struct SetCount {
+  int sampled = 0, valid = 0, projectable = 0;
+  std::map<std::string, int> contacts;
+};
+
+// Per set: the IK solutions, those valid at the planning margin, and those whose projection onto
+// `box` and the segment to it are valid (conditions (a)-(b) of Section 4.2.2).
+SetCount Count(const TaskWorld& tw, const std::vector<Eigen::VectorXd>& set, const synergy::SynergyBox& box) {
+  const robot::RobotModelPtr model = Madar();
+  const robot::Group& arms = model->FindGroup("arms");
+  const Eigen::VectorXd state = model->HomeState();
+  planning::GroupChecker gc(tw.world, "arms", state, 0.02);
+  collision::CollisionChecker cc(tw.world);
+  SetCount c;
+  for (const Eigen::VectorXd& q : set) {
+    ++c.sampled;
+    if (!gc.IsValid(q)) {
+      Eigen::VectorXd full = state;
+      model->SetGroupValues(arms, q, full);
+      for (const collision::Contact& k :
+           cc.Contacts(full, *tw.world->AllPairs(), collision::Margin::kPlanning))
+        ++c.contacts[k.body_a + "-" + k.body_b];
+      continue;
+    }
+    ++c.valid;
+    const Eigen::VectorXd p = box.Project(q);
+    if (gc.IsValid(p) && gc.CheckMotion(q, p)) ++c.projectable;
+  }
+  return c;
+}
+
+// The experiments' task sets (SampleTable42Sets).
+server::TaskSets Sample(const TaskWorld& tw, const synergy::SynergyBox& box, int draws, std::uint64_t seed) {
+  planning::GroupChecker checker(tw.world, "arms", Madar()->HomeState(), 0.02);
+  return SampleTable42Sets(Madar(), tw, box, draws, seed, checker);
+}
+
+std::string Describe(const SetCount& c) {
+  std::ostringstream s;
+  s << c.sampled << " sampled, " << c.valid << " valid, " << c.projectable << " projectable;";
+  for (const auto& [k, n] : c.contacts) s << " " << k << " x" << n;
+  return s.str();
+}
+
+class TaskQueries : public ::testing::TestWithParam<std::string> {};
+
+// Every table task's grasps are reachable over the table with MADAR's hands: most draws of both
+// sets give a collision-free configuration in the human-like IK branch family, and every one of
+// them is collision-free in the task's world (attached objects, table).
+TEST_P(TaskQueries, StartAndGoalSetsAreReachableAndCollisionFree) {
+  const std::string task = GetParam();
+  const TaskWorld tw = BuildTaskWorld(Madar(), kRobots, task);
+  const auto box = Box(task == "bottle" ? "assembly" : task);
+  const server::TaskSets sets = Sample(tw, *box, 40, 4200);
+  const SetCount start = Count(tw, sets.start, *box), goal = Count(tw, sets.goal, *box);
+  SCOPED_TRACE("start: " + Describe(start) + " | goal: " + Describe(goal));
+  EXPECT_EQ(sets.draws, 40);
+  EXPECT_GE(start.sampled, 15) << "of 40 draws";
+  EXPECT_GE(goal.sampled, 15) << "of 40 draws";
+  EXPECT_EQ(start.valid, start.sampled);
+  EXPECT_EQ(goal.valid, goal.sampled);
+  EXPECT_EQ(sets.start.size() + static_cast<std::size_t>(sets.unreachable_start), 40u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Table42, TaskQueries, ::testing::Values("assembly", "pouring", "box", "bottle"));
+
+// Without the collision filter each draw takes the nearest branch even when it collides (a UR5
+// wrist link in the table, the upper arm against the torso); the filter changes which branch is
+// taken, never the flange targets, and never loses a valid draw.
+TEST(TaskQueries, BranchFilterOnlyChangesTheBranch) {
+  const TaskWorld tw = BuildTaskWorld(Madar(), kRobots, "assembly");
+  const robot::Group& arms = Madar()->FindGroup("arms");
+  const auto box = Box("assembly");
+  Eigen::VectorXd reference = Madar()->HomeState();
+  Madar()->SetGroupValues(arms, box->mean(), reference);
+  const server::TaskSets plain =
+      server::SampleTaskSets(Madar(), arms, tw.task, Madar()->HomeState(), 20, 4200, &reference);
+  const server::TaskSets filtered = Sample(tw, *box, 20, 4200);
+  ASSERT_EQ(plain.start.size(), 20u);
+  ASSERT_EQ(filtered.start.size(), 20u);  // every start draw has a collision-free branch
+  robot::Kinematics kin(Madar());
+  const int left = Madar()->FindLink("left_flange"), right = Madar()->FindLink("right_flange");
+  for (std::size_t i = 0; i < plain.start.size(); ++i) {
+    Eigen::VectorXd a = Madar()->HomeState(), b = Madar()->HomeState();
+    Madar()->SetGroupValues(arms, plain.start[i], a);
+    Madar()->SetGroupValues(arms, filtered.start[i], b);
+    const auto pa = kin.ComputeLinkPoses(a), pb = kin.ComputeLinkPoses(b);
+    for (int l : {left, right}) {
+      EXPECT_TRUE(pa[static_cast<std::size_t>(l)].isApprox(pb[static_cast<std::size_t>(l)], 1e-6)) << i;
+    }
+  }
+  const SetCount p = Count(tw, plain.start, *box), f = Count(tw, filtered.start, *box);
+  EXPECT_EQ(f.valid, 20);
+  EXPECT_LE(p.valid, f.valid);
+}
+
+// A Table 4.2 plan with the task's own synergies (ZOS-RRTConnect in B_k of the Box model) solves,
+// in deterministic mode twice with the same path, and the path is collision-free.
+TEST(TaskPlan, BoxWithItsOwnSynergiesSolvesDeterministically) {
+  const TaskWorld tw = BuildTaskWorld(Madar(), kRobots, "box");
+  const auto box = Box("box");
+  const server::TaskSets sets = Sample(tw, *box, 100, 4200);
+  const SetCount start = Count(tw, sets.start, *box), goal = Count(tw, sets.goal, *box);
+  ASSERT_GE(start.projectable, 1) << Describe(start);
+  ASSERT_GE(goal.projectable, 1) << Describe(goal);
+  planning::ThreadPool pool(2);
+  planning::MotionPlanner planner(tw.world, pool);
+  planning::PlanningRequest q;
+  q.group = "arms";
+  q.start_state = Madar()->HomeState();
+  q.start_set = planning::ConfigurationSet::List(sets.start);
+  q.goal = planning::ConfigurationSet::List(sets.goal);
+  q.planner = planning::kZosRrtConnect;
+  q.box = box;
+  q.allowed_time = 30.0;
+  q.seed = 11;
+  q.deterministic = true;
+  q.params.instances = 10;
+  q.params.max_iterations = 3000;
+  const planning::PlanningResult a = planner.Plan(q);
+  ASSERT_EQ(a.status, planning::PlanningStatus::kSolved) << a.message;
+  const planning::PlanningResult b = planner.Plan(q);
+  ASSERT_EQ(b.status, planning::PlanningStatus::kSolved) << b.message;
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_TRUE(a.path[i].isApprox(b.path[i], 0.0)) << i;
+  EXPECT_GT(a.metrics.fraction_in_box, 0.0);
+  planning::GroupChecker gc(tw.world, "arms", Madar()->HomeState(), 0.02);
+  for (std::size_t i = 0; i < a.path.size(); ++i) {
+    EXPECT_TRUE(gc.IsValid(a.path[i])) << i;
+    if (i > 0) {
+      EXPECT_TRUE(gc.CheckMotion(a.path[i - 1], a.path[i])) << i;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace synergos::bench
