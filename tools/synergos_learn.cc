@@ -243,6 +243,10 @@ int main(int argc, char** argv) {
       set.source_summary = "generated: " + task + ".json, " + std::to_string(gen.repetitions) + " repetitions x " +
                            std::to_string(gen.subjects.size()) + " subjects, 100 Hz";
       set.map.params.base_mode = mapping::BaseMode::kFixedGiven;
+      // The generator placed the robot's task poses at the subject's scale reach / kMadarArmReach
+      // (docs/generated-demonstrations.md): the same robot arm length makes the mapping's scale
+      // rule its inverse, so the mapped hands reach the task's flange poses.
+      set.map.params.robot_arm_length_m = demo::kMadarArmReach;
       set.map.jobs = opt.jobs;
       learning::ModelSpec m;
       m.name = task;
@@ -255,7 +259,8 @@ int main(int argc, char** argv) {
                  "wrist orientation generated: pose tracking, rho = 0.9; base fixed at the task's nominal base",
                  "mapped against the robot alone (self-collision): the task's objects are not at the sampled "
                  "poses in the scene file, and held objects touch the hand",
-                 "whole recordings (rest, reach, task motion), as the generator makes them"};
+                 "task motion from grasp to goal (the task file's demonstration begin: start)",
+                 "robot arm length of the scale rule: the generator's 0.81725 m (UR5 |a2| + |a3|)"};
       m.mapping_parameters = learning::MappingParametersText(set.map);
       set.models.push_back(m);
       sets.push_back(set);

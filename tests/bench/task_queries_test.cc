@@ -2,7 +2,7 @@
 // Assembly, Pouring, Box and Bottle task files, drawn as in the experiments (N_c draws through the
 // closed-form IK, server/goals.h), give arm configurations that are collision-free in the task's
 // world (grasped objects attached, the table), the branch filter changes only the branch, and a
-// Table 4.2 plan with the task's own synergies (Box) solves deterministically.
+// Table 4.2 plan with the task's own synergies (Pouring) solves deterministically.
 
 #include <gtest/gtest.h>
 
@@ -136,11 +136,11 @@ TEST(TaskQueries, BranchFilterOnlyChangesTheBranch) {
   EXPECT_LE(p.valid, f.valid);
 }
 
-// A Table 4.2 plan with the task's own synergies (ZOS-RRTConnect in B_k of the Box model) solves,
+// A Table 4.2 plan with the task's own synergies (ZOS-RRTConnect in B_k of the Pouring model) solves,
 // in deterministic mode twice with the same path, and the path is collision-free.
-TEST(TaskPlan, BoxWithItsOwnSynergiesSolvesDeterministically) {
-  const TaskWorld tw = BuildTaskWorld(Madar(), kRobots, "box");
-  const auto box = Box("box");
+TEST(TaskPlan, PouringWithItsOwnSynergiesSolvesDeterministically) {
+  const TaskWorld tw = BuildTaskWorld(Madar(), kRobots, "pouring");
+  const auto box = Box("pouring");
   const server::TaskSets sets = Sample(tw, *box, 100, 4200);
   const SetCount start = Count(tw, sets.start, *box), goal = Count(tw, sets.goal, *box);
   ASSERT_GE(start.projectable, 1) << Describe(start);
