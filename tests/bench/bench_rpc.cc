@@ -7,8 +7,9 @@
 //     and the overhead's ratio to the baseline call;
 //   - the same plan with try_direct_motion false (RRTConnect searches, ~0.3 ms of core time plus
 //     the timing of its longer path): the same figures;
-//   - Plan throughput of the demonstration plan (arms, home -> ready, RRTConnect searching even
-//     though the straight motion is free, one instance per plan) with 1, 2, 8 and 32 concurrent clients, and each level's ratio to one client.
+//   - Plan throughput of the Assembly task (thesis Section 4.1, table scene: N_c = 100 task draws
+//     solved by IK, RRTConnect, one instance per plan) with 1, 2, 8 and 32 concurrent clients, and
+//     each level's ratio to one client.
 // Options: --calls N (baseline and trivial plans, default 2000 / 500), --plans N (per throughput
 // level, default 64).
 
@@ -64,15 +65,17 @@ v1::PlanRequest TrivialPlan(double home_elbow) {
   return r;
 }
 
-v1::PlanRequest DemoPlan() {
+// The Assembly task of the thesis (robots/madar/tasks/assembly.json) in the table scene: the server
+// draws N_c = 100 start and goal object poses, solves them by IK and races the queries; RRTConnect
+// without synergies, one instance, each seed its own draws. Seeds vary per call (seed 0: drawn).
+v1::PlanRequest AssemblyPlan() {
   v1::PlanRequest r;
   r.set_group("arms");
-  r.mutable_goal()->set_named_state("ready");
+  r.mutable_goal()->mutable_task()->set_task("assembly");
   r.set_planner("rrtconnect");
   r.set_model("none");
   r.set_num_instances(1);
   r.set_allowed_time_s(10);
-  r.set_try_direct_motion(false);  // home -> ready is a free straight motion in the empty scene
   return r;
 }
 
@@ -138,7 +141,7 @@ int RunRpcBench(const std::vector<std::string>& args) {
     }
     if (args[i] == "--plans") plans = std::max(4, std::atoi(args[i + 1].c_str()));
   }
-  synergos::bench::SynergosdProcess server({"--queue-limit", "128"});
+  synergos::bench::SynergosdProcess server({"--queue-limit", "128", "--scene", "table"});
   auto channel = grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials());
   auto scene = v1::Scene::NewStub(channel);
   auto planning = v1::Planning::NewStub(channel);
@@ -203,11 +206,11 @@ int RunRpcBench(const std::vector<std::string>& args) {
     return 1;
   }
 
-  // Throughput of the demonstration plan.
+  // Throughput of the Assembly task plan.
   double one = 0.0;
   for (int clients : {1, 2, 8, 32}) {
     std::atomic<int> next{0}, ok{0}, bad{0};
-    const v1::PlanRequest demo = DemoPlan();
+    const v1::PlanRequest assembly = AssemblyPlan();
     const auto t0 = Clock::now();
     std::vector<std::thread> threads;
     for (int c = 0; c < clients; ++c) {
@@ -217,7 +220,7 @@ int RunRpcBench(const std::vector<std::string>& args) {
           grpc::ClientContext ctx;
           Deadline(ctx, 60);
           v1::PlanResponse out;
-          const grpc::Status s = client->Plan(&ctx, demo, &out);
+          const grpc::Status s = client->Plan(&ctx, assembly, &out);
           (s.ok() && out.result().status().code() == v1::Status::SUCCESS ? ok : bad)++;
         }
       });
@@ -226,7 +229,7 @@ int RunRpcBench(const std::vector<std::string>& args) {
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     const double rate = ok.load() / seconds;
     if (clients == 1) one = rate;
-    const std::string tag = "rpc.demo_plan_throughput_" + std::to_string(clients) + "_clients";
+    const std::string tag = "rpc.assembly_plan_throughput_" + std::to_string(clients) + "_clients";
     Metric(tag, rate, "plans/s");
     Metric(tag + "_ratio_to_1", one > 0 ? rate / one : 0.0, "x");
     Metric(tag + "_failures", bad.load());
