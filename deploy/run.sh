@@ -26,6 +26,7 @@ build/bin/synergos --server "$server" health
 build/bin/synergos --server "$server" models list
 echo
 echo "Demonstration plan: both arms from 'home' to 'ready' with ZOS-RRTConnect in the box of the"
-echo "Free-movement synergies (thesis Section 4.2), 4 racing planner instances"
+echo "Free-movement synergies (thesis Section 4.2), 4 racing planner instances (--no-direct: the"
+echo "straight motion in B_k is free here, and would otherwise be the answer without a race)"
 build/bin/synergos --server "$server" plan --group arms --start home --goal ready --planner zos_rrtconnect \
-  --model free_movement --time 1 --instances 4 --seed 7 --no-progress "$@"
+  --model free_movement --time 1 --instances 4 --seed 7 --no-direct --no-progress "$@"
