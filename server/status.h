@@ -30,6 +30,6 @@ class CallError : public std::runtime_error {
 grpc::Status ToGrpcStatus(std::exception_ptr error, const std::string& request_id);
 
 /// "OK", "INVALID_ARGUMENT", ... for logs.
-const char* StatusCodeName(grpc::StatusCode code);
+std::string StatusCodeName(grpc::StatusCode code);
 
 }  // namespace synergos::server

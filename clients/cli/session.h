@@ -36,7 +36,7 @@ enum ExitCode : int {
 };
 
 int ExitCodeFor(grpc::StatusCode code);
-const char* StatusCodeName(grpc::StatusCode code);
+std::string StatusCodeName(grpc::StatusCode code);
 
 /// A command line or request file the client cannot use (exit 2, nothing sent).
 class UsageError : public std::runtime_error {

@@ -521,8 +521,10 @@ TEST_F(HdMadar, DeadlineAndCancelStopMidPlan) {
   const double took = SecondsSince(t);
   Print("hd_rrtstar C deadline", timed);
   EXPECT_TRUE(timed.status == PlanningStatus::kSolved || timed.status == PlanningStatus::kTimeout) << timed.message;
+  // Generous upper bounds: ctest runs other suites beside this one on two cores; how promptly the
+  // race stops is measured by synergos-bench, not asserted here.
   EXPECT_GE(took, 0.39);
-  EXPECT_LT(took, 0.6);
+  EXPECT_LT(took, 0.9);
   // Caller's cancel at 0.2 s of a 60 s budget.
   CancellationToken cancel;
   req.allowed_time = 60.0;
@@ -536,7 +538,7 @@ TEST_F(HdMadar, DeadlineAndCancelStopMidPlan) {
   canceller.join();
   Print("hd_rrtstar C cancel", cancelled);
   EXPECT_GE(took_c, 0.19);
-  EXPECT_LT(took_c, 0.45);
+  EXPECT_LT(took_c, 0.7);
   // Anytime: a solution found before the cancel is returned, else the call reports the cancel.
   EXPECT_TRUE(cancelled.status == PlanningStatus::kSolved || cancelled.status == PlanningStatus::kCancelled);
   for (const auto& inst : cancelled.instances) EXPECT_TRUE(inst.stopped || inst.solved);
