@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <random>
 #include <sstream>
@@ -40,6 +41,9 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
 }
 
 constexpr int kDeterministicIterations = 20000;
+// The slices of a time-sliced race: the first, then doubling up to the last.
+constexpr double kFirstSliceSeconds = 0.005;
+constexpr double kMaxSliceSeconds = 0.08;
 
 // Stream tags of MixSeed: the query procedure and the instances draw from unrelated sequences.
 constexpr std::uint64_t kQueryStream = 0x5155455259ull;     // "QUERY"
@@ -299,114 +303,152 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
   std::mutex best_mutex;
   int best = -1;  // deterministic mode: lowest successful index
 
-  auto run_instance = [&](std::size_t index) {
+  // One instance's planner, kept between the slices of a time-sliced race (below).
+  struct Running {
+    std::unique_ptr<GroupChecker> checker;
+    const GroupValuesMap* map = nullptr;
+    ob::SpaceInformationPtr si;
+    ob::ProblemDefinitionPtr pdef;
+    ob::PlannerPtr planner;
+    HdRrtStar* hd_planner = nullptr;
+    PlannerCounters* counters = nullptr;  // the bidirectional tree planners (ZOS, chapter 5)
+    std::int64_t evaluations = 0;         // of the termination condition, over every slice
+    std::int64_t slices = 0;
+    bool done = false;  // solved, failed or stopped: no further slice
+  };
+  std::vector<Running> running(static_cast<std::size_t>(n));
+
+  // Runs instance `index` for at most `slice` seconds (0: until it solves, fails or is stopped),
+  // resuming its trees from the previous slice.
+  auto run_instance = [&](std::size_t index, double slice) {
     const int i = static_cast<int>(index);
     InstanceOutcome& out = outcomes[index];
     InstanceReport& rep = out.report;
-    rep.index = i;
-    rep.seed = MixSeed(result.seed, static_cast<std::uint64_t>(i) + 1);
-    rep.query = i % num_queries;
+    Running& run = running[index];
     const Clock::time_point ts = Clock::now();
     CancellationToken& token = *tokens[index];
     auto note_stop = [&] {
       const Clock::time_point now = Clock::now();
-      rep.search_seconds = Seconds(ts, now);
+      rep.search_seconds += Seconds(ts, now);
       const Clock::time_point stop_time = token.StopTime();
-      if (stop_time != Clock::time_point::max()) {
+      if (stop_time != Clock::time_point::max() && !rep.stopped) {
         rep.stopped = true;
         rep.stop_latency_seconds = std::max(0.0, Seconds(stop_time, now));
       }
     };
+    if (!run.planner) {
+      rep.index = i;
+      rep.seed = MixSeed(result.seed, static_cast<std::uint64_t>(i) + 1);
+      rep.query = i % num_queries;
+    }
     if (token.ShouldStop()) {
+      run.done = true;
       note_stop();
       return;
     }
     const Query& query = selection.queries[static_cast<std::size_t>(rep.query)];
-    GroupChecker checker(world_, request.group, request.start_state, params.motion_resolution_rad, allowed);
-    std::shared_ptr<ob::StateSpace> space;
-    const GroupValuesMap* map = nullptr;
-    if (in_box) {
-      auto bk = std::make_shared<BkStateSpace>(request.box, checker.continuous());
-      map = bk.get();
-      space = bk;
-    } else {
-      auto gs = std::make_shared<GroupStateSpace>(model, group);
-      map = gs.get();
-      space = gs;
-    }
-    SeedSamplers(*space, rep.seed);
-    auto si = std::make_shared<ob::SpaceInformation>(space);
-    si->setStateValidityChecker(std::make_shared<GroupValidityChecker>(si, *map, checker));
-    si->setMotionValidator(std::make_shared<GroupMotionValidator>(si, *map, checker, &token));
-    si->setup();
-    ob::ScopedState<> start(space), goal(space);
-    map->FromGroupValues(in_box ? query.start_in_box : query.start, start.get());
-    map->FromGroupValues(in_box ? query.goal_in_box : query.goal, goal.get());
-    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-    pdef->setStartAndGoalStates(start, goal);
+    if (!run.planner) {
+      run.checker = std::make_unique<GroupChecker>(world_, request.group, request.start_state,
+                                                   params.motion_resolution_rad, allowed);
+      GroupChecker& checker = *run.checker;
+      std::shared_ptr<ob::StateSpace> space;
+      if (in_box) {
+        auto bk = std::make_shared<BkStateSpace>(request.box, checker.continuous());
+        run.map = bk.get();
+        space = bk;
+      } else {
+        auto gs = std::make_shared<GroupStateSpace>(model, group);
+        run.map = gs.get();
+        space = gs;
+      }
+      const GroupValuesMap* map = run.map;
+      SeedSamplers(*space, rep.seed);
+      auto si = std::make_shared<ob::SpaceInformation>(space);
+      si->setStateValidityChecker(std::make_shared<GroupValidityChecker>(si, *map, checker));
+      si->setMotionValidator(std::make_shared<GroupMotionValidator>(si, *map, checker, &token));
+      si->setup();
+      ob::ScopedState<> start(space), goal(space);
+      map->FromGroupValues(in_box ? query.start_in_box : query.start, start.get());
+      map->FromGroupValues(in_box ? query.goal_in_box : query.goal, goal.get());
+      auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+      pdef->setStartAndGoalStates(start, goal);
 
-    ob::PlannerPtr planner;
-    HdRrtStar* hd_planner = nullptr;
-    PlannerCounters* counters = nullptr;  // the bidirectional tree planners (ZOS, chapter 5)
-    if (request.planner == kApproach) {
-      auto p = MakeApproachPlanner(request, model, group, si, *map, static_cast<unsigned int>(budget));
-      counters = p.get();
-      planner = p;
-    } else if (request.planner == kHandArm) {
-      auto p = MakeHandArmPlanner(request, model, group, si, *map, *pdef, static_cast<unsigned int>(budget));
-      counters = p.get();
-      planner = p;
-    } else if (anytime) {
-      planner = MakeAnytimePlanner(request, world_, si, pdef, *map, in_box ? query.goal_in_box : query.goal,
-                                   checker.continuous(), rep.seed, budget, &hd_planner);
-    } else if (IsFirstOrderPlanner(request.planner)) {
-      // Seed 0: the planner seeds its RNG from this instance's seeded sampler.
-      planner = MakeFirstOrderPlanner(request.planner, si, request.synergy_tree, params.range, 0);
-    } else if (zos) {
-      auto p = std::make_shared<ZosRrtConnect>(si);
-      p->setRange(params.range);
-      p->setMaxIterations(static_cast<unsigned int>(budget));
-      counters = p.get();
-      planner = p;
-    } else {
-      auto p = std::make_shared<og::RRTConnect>(si);
-      if (params.range > 0) p->setRange(params.range);
-      planner = p;
+      ob::PlannerPtr planner;
+      if (request.planner == kApproach) {
+        auto p = MakeApproachPlanner(request, model, group, si, *map, static_cast<unsigned int>(budget));
+        run.counters = p.get();
+        planner = p;
+      } else if (request.planner == kHandArm) {
+        auto p = MakeHandArmPlanner(request, model, group, si, *map, *pdef, static_cast<unsigned int>(budget));
+        run.counters = p.get();
+        planner = p;
+      } else if (anytime) {
+        planner = MakeAnytimePlanner(request, world_, si, pdef, *map, in_box ? query.goal_in_box : query.goal,
+                                     checker.continuous(), rep.seed, budget, &run.hd_planner);
+      } else if (IsFirstOrderPlanner(request.planner)) {
+        // Seed 0: the planner seeds its RNG from this instance's seeded sampler.
+        planner = MakeFirstOrderPlanner(request.planner, si, request.synergy_tree, params.range, 0);
+      } else if (zos) {
+        auto p = std::make_shared<ZosRrtConnect>(si);
+        p->setRange(params.range);
+        p->setMaxIterations(static_cast<unsigned int>(budget));
+        run.counters = p.get();
+        planner = p;
+      } else {
+        auto p = std::make_shared<og::RRTConnect>(si);
+        if (params.range > 0) p->setRange(params.range);
+        planner = p;
+      }
+      planner->setProblemDefinition(pdef);
+      planner->setup();
+      run.si = si;
+      run.pdef = pdef;
+      run.planner = planner;
     }
-    planner->setProblemDefinition(pdef);
-    planner->setup();
-    std::int64_t evaluations = 0;
+    const GroupValuesMap* map = run.map;
+    const ob::SpaceInformationPtr& si = run.si;
     // The tree planners count their own iterations; RRTConnect's budget is its termination condition's
-    // evaluations (one per iteration, plus one for the first goal).
-    const auto ptc =
-        TerminationCondition(token, hd_planner != nullptr || counters != nullptr ? 0 : budget, &evaluations);
-    const ob::PlannerStatus status = planner->solve(ptc);
+    // evaluations (one per iteration, plus one for the first goal of each solve()).
+    const ob::PlannerTerminationCondition to_end = TerminationCondition(
+        token, run.hd_planner != nullptr || run.counters != nullptr ? 0 : budget, &run.evaluations);
+    const Clock::time_point slice_end =
+        slice > 0 ? ts + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(slice))
+                  : Clock::time_point::max();
+    const ob::PlannerTerminationCondition ptc =
+        slice > 0 ? ob::PlannerTerminationCondition([&] { return to_end() || Clock::now() >= slice_end; })
+                  : to_end;
+    const ob::PlannerStatus status = run.planner->solve(ptc);
+    ++run.slices;
     rep.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
-    if (counters != nullptr) {
-      rep.iterations = static_cast<std::int64_t>(counters->iterations());
-      rep.tree_nodes = static_cast<std::int64_t>(counters->tree_nodes());
-    } else if (hd_planner != nullptr) {
-      rep.iterations = static_cast<std::int64_t>(hd_planner->iterations());
-      rep.tree_nodes = static_cast<std::int64_t>(hd_planner->tree_nodes());
-      rep.first_solution_seconds = hd_planner->first_solution_seconds();
+    // A slice that ran out resumes in the next round; anything else ends the instance.
+    run.done = rep.solved || slice <= 0 || token.ShouldStop() || Clock::now() < slice_end ||
+               !(status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION);
+    if (run.counters != nullptr) {
+      // Growth statistics are per solve(): summed over the slices.
+      rep.iterations += static_cast<std::int64_t>(run.counters->iterations());
+      rep.tree_nodes = static_cast<std::int64_t>(run.counters->tree_nodes());
+    } else if (run.hd_planner != nullptr) {
+      rep.iterations = static_cast<std::int64_t>(run.hd_planner->iterations());
+      rep.tree_nodes = static_cast<std::int64_t>(run.hd_planner->tree_nodes());
+      rep.first_solution_seconds = run.hd_planner->first_solution_seconds();
     } else {
-      rep.iterations = std::max<std::int64_t>(0, evaluations - 1);
+      rep.iterations = std::max<std::int64_t>(0, run.evaluations - run.slices);
       ob::PlannerData data(si);
-      planner->getPlannerData(data);
+      run.planner->getPlannerData(data);
       rep.tree_nodes = data.numVertices();
     }
-    rep.collision_checks = checker.collision_checks();
+    rep.collision_checks = run.checker->collision_checks();
     rep.valid_motions = static_cast<std::int64_t>(si->getMotionValidator()->getValidMotionCount());
     rep.invalid_motions = static_cast<std::int64_t>(si->getMotionValidator()->getInvalidMotionCount());
     if (rep.solved) {
-      auto& path = static_cast<og::PathGeometric&>(*pdef->getSolutionPath());
+      auto& path = static_cast<og::PathGeometric&>(*run.pdef->getSolutionPath());
       Eigen::VectorXd q(map->group_size());
       for (const ob::State* s : path.getStates()) {
         map->ToGroupValues(s, q);
         out.plan.push_back(q);
       }
       if (anytime) {
-        rep.cost = path.cost(pdef->getOptimizationObjective()).value();
+        rep.cost = path.cost(run.pdef->getOptimizationObjective()).value();
         // The lowest cost wins after every instance returned; reaching the cost target ends the race.
         if (!request.deterministic && params.cost_target > 0 && rep.cost < params.cost_target) {
           for (int j = 0; j < n; ++j) {
@@ -432,17 +474,49 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
       rep.stop_latency_seconds = -1.0;
     }
   };
+  auto run_job = [&](std::size_t count, const std::function<void(std::size_t)>& task) {
+    pool_.RunJob(count, [&](std::size_t k) {
+      try {
+        task(k);
+      } catch (...) {
+        // One failing instance must not leave the others running until the deadline.
+        for (auto& t : tokens) t->Cancel();
+        throw;
+      }
+    });
+  };
 
   const Clock::time_point tr = Clock::now();
-  pool_.RunJob(static_cast<std::size_t>(n), [&](std::size_t index) {
-    try {
-      run_instance(index);
-    } catch (...) {
-      // One failing instance must not leave the others running until the deadline.
-      for (auto& t : tokens) t->Cancel();
-      throw;
+  // More instances than the pool runs at once: a time-sliced race (docs/planning.md, "Racing"),
+  // as the operating system would share the thesis's n_c threads between its cores. Every
+  // instance runs a slice in turn, resuming its trees, the slices doubling from 5 ms to 80 ms, so
+  // that instances whose queries are hard cannot hold the workers until the deadline while the
+  // others wait. Only for the planners that resume a solve() and when the budget is time alone.
+  const std::size_t concurrent = pool_.IsWorkerThread() ? 1 : pool_.size();
+  const bool sliced = !request.deterministic && !anytime && budget == 0 &&
+                      (request.planner == kRrtConnect || zos) && static_cast<std::size_t>(n) > concurrent;
+  if (!sliced) {
+    run_job(static_cast<std::size_t>(n), [&](std::size_t index) { run_instance(index, 0.0); });
+  } else {
+    std::vector<std::size_t> live(static_cast<std::size_t>(n));
+    for (std::size_t k = 0; k < live.size(); ++k) live[k] = k;
+    double slice = kFirstSliceSeconds;
+    while (!live.empty()) {
+      run_job(live.size(), [&](std::size_t k) { run_instance(live[k], slice); });
+      live.erase(std::remove_if(live.begin(), live.end(), [&](std::size_t k) { return running[k].done; }),
+                 live.end());
+      if (race_winner.load() >= 0 || job.ShouldStop()) break;
+      slice = std::min(2.0 * slice, kMaxSliceSeconds);
     }
-  });
+    // Instances paused between slices when the race ended: stopped at once, using no worker.
+    for (std::size_t k : live) {
+      InstanceReport& rep = outcomes[k].report;
+      if (!rep.solved && !rep.stopped) {
+        rep.stopped = true;
+        rep.stop_latency_seconds = 0.0;
+      }
+    }
+  }
   result.search_seconds = Seconds(tr, Clock::now());
 
   for (const auto& o : outcomes) {

@@ -192,9 +192,11 @@ struct InstanceReport {
   /// "valid motion rate" is valid / (valid + invalid): iterations whose motion was collision-free).
   std::int64_t valid_motions = 0;
   std::int64_t invalid_motions = 0;
-  double search_seconds = 0.0;  ///< from this instance's start to its return
-  /// From the moment the race was won (or the job stopped) to this instance's return, s; -1 when
-  /// it finished on its own.
+  /// From this instance's start to its return; in a time-sliced race (docs/planning.md,
+  /// "Racing") the sum of its slices.
+  double search_seconds = 0.0;
+  /// From the moment the race was won (or the job stopped) to this instance's return, s (0 for an
+  /// instance paused between the slices of a time-sliced race); -1 when it finished on its own.
   double stop_latency_seconds = -1.0;
   /// Anytime planners: cost of the best path in the planner's objective (HD-RRT*: Eq 4.9; RRT*:
   /// length), -1 otherwise or unsolved; and seconds from the solve's start to its first solution.

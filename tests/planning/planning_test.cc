@@ -464,6 +464,40 @@ TEST_F(BlockedLine, CancellationMidPlanStopsTheRace) {
   std::printf("  worst instance stop latency after cancel: %.3f ms\n", worst * 1e3);
 }
 
+// More instances than workers: the race is time-sliced, so an instance whose query has no path
+// in B_k (home -> ready through the blocker) cannot hold the only worker until the deadline while
+// an instance with an easy query waits. Without slicing this plan times out.
+TEST_F(BlockedLine, TimeSlicedRaceLetsAnEasyQueryWinOnOneWorker) {
+  ThreadPool one(1);
+  MotionPlanner planner(world_, one);
+  // The easy goal: 10 % of the way from home to ready, on home's side of the blocker, moved off
+  // B_k a little farther than ready is, so that the query procedure ranks it second.
+  const Eigen::VectorXd ready = ReadyArms();
+  const double ready_distance = (ready - box_->Project(ready)).norm();
+  Eigen::VectorXd easy = box_->Project(HomeArms() + 0.1 * (ready - HomeArms()));
+  easy[0] += ready_distance + 0.05;
+  ASSERT_GT((easy - box_->Project(easy)).norm(), ready_distance);
+  GroupChecker checker(world_, "arms", Home(), 0.02);
+  ASSERT_TRUE(checker.IsValid(easy));
+  ASSERT_TRUE(checker.CheckMotion(easy, box_->Project(easy)));
+  PlanningRequest req = HomeToReady(kZosRrtConnect, box_);
+  req.goal = ConfigurationSet::List({ready, easy});
+  req.params.instances = 4;  // instances 0 and 2 get ready, 1 and 3 the easy goal
+  req.allowed_time = 5.0;
+  const PlanningResult r = planner.Plan(req);
+  Print("blocked B_k and an easy goal, one worker", r);
+  ASSERT_EQ(r.status, PlanningStatus::kSolved) << r.message;
+  ASSERT_EQ(r.num_valid_queries, 2);
+  EXPECT_EQ(r.winning_query, 1);
+  EXPECT_EQ(r.winning_instance % 2, 1);
+  EXPECT_TRUE((r.path.back() - easy).cwiseAbs().maxCoeff() < 1e-9);
+  const InstanceReport& hard = r.instances[0];
+  EXPECT_FALSE(hard.solved);
+  EXPECT_TRUE(hard.stopped);
+  EXPECT_GT(hard.iterations, 0);  // it searched, in slices, before the easy query won
+  ExpectValidPath(world_, r.path, HomeArms(), easy);
+}
+
 // PlanningParams::try_direct_motion: a free straight motion is the plan and no instance runs; for
 // ZOS-RRTConnect the straight part joins the projections, so the path keeps the shape of Fig 4.3.
 TEST_F(PlanningTest, FreeStraightMotionIsThePlanWithoutARace) {
