@@ -14,3 +14,10 @@ target_link_libraries(synergos-learn PRIVATE synergos::learning synergos::demo_g
   synergos::tasks synergos::scene nlohmann_json::nlohmann_json)
 target_compile_definitions(synergos-learn PRIVATE SYNERGOS_DEFAULT_ROBOTS_DIR="${SYNERGOS_ROBOTS_DIR}"
   SYNERGOS_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
+# synergos-recorded-task: fills the queries of a task from real recordings (docs/tasks.md).
+add_executable(synergos-recorded-task recorded_task.cc)
+target_link_libraries(synergos-recorded-task PRIVATE synergos::learning synergos::planning synergos::tasks
+  synergos::scene nlohmann_json::nlohmann_json)
+target_compile_definitions(synergos-recorded-task PRIVATE SYNERGOS_DEFAULT_ROBOTS_DIR="${SYNERGOS_ROBOTS_DIR}"
+  SYNERGOS_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

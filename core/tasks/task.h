@@ -178,8 +178,10 @@ struct RecordedQuery {
   RecordedPoses start, goal;
 };
 
-/// kind "from_recordings": a task defined by real recordings (docs/tasks.md). The learner maps
-/// each source and fills `queries`; sampling picks one query and perturbs it by the spread.
+/// kind "from_recordings": a task defined by real recordings (docs/tasks.md). The tool
+/// synergos-recorded-task maps each source and fills `queries`; sampling picks one query and
+/// perturbs it by the spread. On load, Task::start and Task::goal get a pose requirement
+/// (HandRequirement::Kind::kPose) for every hand some query has, and no other content.
 struct RecordingsSpec {
   std::vector<std::string> sources;  ///< relative to the data root, as given to the readers
   double position_spread_m = 0.0;    ///< half-width of the uniform position perturbation

@@ -672,6 +672,20 @@ Task TaskParser::Parse(const std::string& text) {
     for (const char* k : {"start", "goal"}) {
       if (doc.contains(k)) Fail(k, "expected no constraint sets in a from_recordings task (the recordings give them)");
     }
+    // The recordings give the sets: a hand that some query has is a pose target of both sets
+    // (its pose is the recorded flange, drawn by SampleTaskPoses), so that consumers asking which
+    // hands a set moves (the N_c query sampling) see it.
+    for (const RecordedQuery& q : task.recordings.queries) {
+      for (ConstraintSet* set : {&task.start, &task.goal}) {
+        const RecordedPoses& r = set == &task.start ? q.start : q.goal;
+        if (r.has_left) set->left.kind = HandRequirement::Kind::kPose;
+        if (r.has_right) set->right.kind = HandRequirement::Kind::kPose;
+      }
+    }
+    if (!task.recordings.queries.empty()) {
+      task.start.description = "the recordings' first collision-free mapped frames, spread";
+      task.goal.description = "the recordings' last collision-free mapped frames, spread";
+    }
   } else {
     if (doc.contains("recordings")) Fail("recordings", "expected only in a task of kind from_recordings");
     task.start = ParseSet(doc, "start");

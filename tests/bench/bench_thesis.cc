@@ -6,8 +6,8 @@
 //
 // Usage: synergos-bench thesis [--robots DIR] [--out DIR] [--runs N] [--full] [--smoke]
 //                              [--only NAME[,NAME...]] [--figures | --no-figures]
-//        synergos-bench table4_2 | table4_5 | table4_6 | table4_8 | table4_9 | table4_10 | table5_1
-//                       | table5_3 [same flags]
+//        synergos-bench table4_2 | table4_2_recorded | table4_5 | table4_6 | table4_8 | table4_9
+//                       | table4_10 | table5_1 | table5_3 [same flags]
 //   default (quick): few runs per configuration, time limits min(thesis, 10 s), anytime planners
 //   (RRT*, HD-RRT*) stopped at 2 s; --full: the thesis's 100 runs and time limits; --smoke: one or
 //   two runs with short caps (the ctest check of the harness). Figures: <out>/<name>.fig.json beside
@@ -336,6 +336,9 @@ ThesisFigures T42(double time, double nodes, double length, double valid, double
           {Prop::kFractionInBox, in_box}};
 }
 
+// The task of the real LEGO assembly recordings (docs/tasks.md) and its own model.
+const char* const kRecordedTask = "lego_assembly_recorded";
+
 std::vector<TaskConfig> Table42Configs(const std::string& task) {
   // Columns of Table 4.2: none, Assembly, Pouring, Box, Free-movement synergies; plus the LEGO
   // assembly recordings (the real assembly demonstrations) as synergies of every task.
@@ -366,6 +369,7 @@ std::vector<TaskConfig> Table42Configs(const std::string& task) {
     // Section 4.2.3: the non-demonstrated Bottle task, solved with the Assembly synergies.
     c = {c[0], c[1], c[2], c[5], c[6]};
   }
+  if (task == kRecordedTask) c = {c[0], c[6], c[2], c[5]};  // Table42Recorded: none, own, Assembly, Free
   return c;
 }
 
@@ -586,6 +590,40 @@ Experiment Table42Task(Madar& m, const Options& opt, planning::ThreadPool& pool,
       }
     }
   }
+  return e;
+}
+
+// ---- Table 4.2 on the real assembly recordings ------------------------------------------------
+
+// Table 4.2 with the task of the real LEGO recordings (robots/madar/tasks/lego_assembly_recorded.json):
+// the start and goal sets are the mapped first and last collision-free frames of each recording,
+// spread as the file says; the same racing, checker, N_c / n_c and timing scope as the generated
+// tasks (Table42Task), with no synergies, the recorded LEGO synergies (own), the generated Assembly
+// synergies and the Free-movement synergies.
+Experiment Table42Recorded(Madar& m, const Options& opt, planning::ThreadPool& pool) {
+  const tasks::Task task = tasks::LoadTask(m.robots + "/madar/tasks/" + kRecordedTask + ".json");
+  Experiment e = Table42Task(m, opt, pool, kRecordedTask, nullptr);
+  e.name = "table4_2_recorded";
+  e.title = "Table 4.2 — real LEGO assembly recordings (ZOS-RRTConnect in B_k vs RRTConnect in C)";
+  std::ostringstream setup;
+  setup
+      << "Task `" << kRecordedTask << "` (docs/tasks.md, \"Tasks from real recordings\"), scene `"
+      << task.scene << "` with the table only: " << task.recordings.queries.size() << " queries from "
+      << task.recordings.sources.size()
+      << " shared human_assembly recordings (2 subjects × 5 LEGO tasks × 2 trials), each the mapped first "
+         "and last frame (position-only mapping, as the `lego_assembly_recorded` model) that is collision-free "
+         "at the task's robot base; per draw one query, each flange perturbed by ±"
+      << task.recordings.position_spread_m << " m per coordinate and ±"
+      << task.recordings.orientation_spread_rad
+      << " rad per rotation-vector component. No objects are held (the recordings have none). Per run: N_c = "
+         "100 draws turned into arm configurations by closed-form IK, per draw the collision-free branch "
+         "nearest to the own B_k's mean (timed as `sampling`), the query procedure keeps n_c = 10, 10 "
+         "instances race on the 2-thread pool, the first success wins; every configuration gets the same "
+         "draws and seed. \"no synergies\" is OMPL's RRTConnect in the full 12-D space with the queries "
+         "selected with the own B_k. ε = 1 rad, motion resolution 0.02 rad. H and U against the "
+         "Free-movement synergy tree. The thesis has no such table (its Table 4.2 uses its own "
+         "demonstrations of Assembly, Pouring and Box).";
+  e.setup = setup.str();
   return e;
 }
 
@@ -1945,11 +1983,13 @@ int RunThesis(const std::vector<std::string>& args, const std::set<std::string>&
         if (!item.empty()) opt.only.insert(item);
       }
     } else {
-      std::fprintf(stderr,
-                   "usage: synergos-bench thesis [--robots DIR] [--out DIR] [--runs N] [--full] [--smoke] "
-                   "[--figures | "
-                   "--no-figures] "
-                   "[--only table4_2,table4_5,table4_6,table4_8,table4_9,table4_10,table5_1,table5_3]\n");
+      std::fprintf(
+          stderr,
+          "usage: synergos-bench thesis [--robots DIR] [--out DIR] [--runs N] [--full] [--smoke] "
+          "[--figures | "
+          "--no-figures] "
+          "[--only "
+          "table4_2,table4_2_recorded,table4_5,table4_6,table4_8,table4_9,table4_10,table5_1,table5_3]\n");
       return 2;
     }
   }
@@ -1979,6 +2019,7 @@ int RunThesis(const std::vector<std::string>& args, const std::set<std::string>&
     }
     WriteTargets(s);
   });
+  s.Run("table4_2_recorded", [&] { s.Emit(Table42Recorded(need_madar(), opt, pool)); });
   s.Run("table4_5", [&] { s.Emit(Table45(opt)); });
   s.Run("table4_6", [&] { s.Emit(Table46(need_madar(), opt, pool)); });
   s.Run("table4_8", [&] {
@@ -2006,6 +2047,9 @@ int RunAll(const std::vector<std::string>& args) {
 }
 int RunT42(const std::vector<std::string>& args) {
   return RunThesis(args, {"table4_2"});
+}
+int RunT42Recorded(const std::vector<std::string>& args) {
+  return RunThesis(args, {"table4_2_recorded"});
 }
 int RunT45(const std::vector<std::string>& args) {
   return RunThesis(args, {"table4_5"});
@@ -2036,6 +2080,11 @@ SYNERGOS_BENCH_SUITE("thesis",
                      RunAll);
 SYNERGOS_BENCH_SUITE("table4_2", "thesis Table 4.2: ZOS-RRTConnect on Assembly, Pouring, Box (+ Bottle)",
                      RunT42);
+SYNERGOS_BENCH_SUITE(
+    "table4_2_recorded",
+    "thesis Table 4.2 on the real LEGO assembly recordings (no, own, Assembly, Free-movement "
+    "synergies)",
+    RunT42Recorded);
 SYNERGOS_BENCH_SUITE("table4_5", "thesis Table 4.5: HD-RRT* on the planar arm", RunT45);
 SYNERGOS_BENCH_SUITE("table4_6", "thesis Tables 4.6-4.7: HD-RRT* on MADAR in C and B_k, with H", RunT46);
 SYNERGOS_BENCH_SUITE("table4_8", "thesis Table 4.8: modified vs original VF-RRT on four fields", RunT48);

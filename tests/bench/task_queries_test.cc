@@ -1,8 +1,8 @@
 // Tests of the thesis task queries (Table 4.2, docs/experiments.md): the start and goal sets of the
-// Assembly, Pouring, Box and Bottle task files, drawn as in the experiments (N_c draws through the
-// closed-form IK, server/goals.h), give arm configurations that are collision-free in the task's
-// world (grasped objects attached, the table), the branch filter changes only the branch, and a
-// Table 4.2 plan with the task's own synergies (Pouring) solves deterministically.
+// Assembly, Pouring, Box and Bottle task files (and of the task of the real LEGO recordings), drawn as in the
+// experiments (N_c draws through the closed-form IK, server/goals.h), give arm configurations that are
+// collision-free in the task's world (grasped objects attached, the table), the branch filter changes only
+// the branch, and a Table 4.2 plan with the task's own synergies (Pouring) solves deterministically.
 
 #include <gtest/gtest.h>
 
@@ -105,6 +105,28 @@ TEST_P(TaskQueries, StartAndGoalSetsAreReachableAndCollisionFree) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Table42, TaskQueries, ::testing::Values("assembly", "pouring", "box", "bottle"));
+
+// The task of the real LEGO recordings (its queries are in the task file, written from the shared
+// data by synergos-recorded-task): the N_c draws of both sets reach collision-free configurations
+// over the lowered table, and some of them project onto the recorded LEGO model's B_k with a free
+// segment, so the query procedure of Table 4.2 has valid queries.
+TEST(TaskQueries, RecordedLegoTaskHasValidQueries) {
+  const TaskWorld tw = BuildTaskWorld(Madar(), kRobots, "lego_assembly_recorded");
+  ASSERT_GE(tw.task.recordings.queries.size(), 10u);
+  const auto box = Box("lego_assembly_recorded");
+  const server::TaskSets sets = Sample(tw, *box, 100, 4200);
+  const SetCount start = Count(tw, sets.start, *box), goal = Count(tw, sets.goal, *box);
+  SCOPED_TRACE("start: " + Describe(start) + " | goal: " + Describe(goal));
+  EXPECT_GE(start.sampled, 30) << "of 100 draws";
+  EXPECT_GE(goal.sampled, 30) << "of 100 draws";
+  EXPECT_EQ(start.valid, start.sampled);
+  EXPECT_EQ(goal.valid, goal.sampled);
+  EXPECT_GE(start.projectable, 1);
+  EXPECT_GE(goal.projectable, 1);
+  // The configurations are not the home state: the recorded flange poses moved both arms.
+  const Eigen::VectorXd home = Madar()->GetGroupValues(Madar()->FindGroup("arms"), Madar()->HomeState());
+  for (const Eigen::VectorXd& q : sets.start) EXPECT_GT((q - home).norm(), 0.1);
+}
 
 // Without the collision filter each draw takes the nearest branch even when it collides (a UR5
 // wrist link in the table, the upper arm against the torso); the filter changes which branch is

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Smoke check of the thesis-experiment harness (docs/experiments.md): one run per configuration of
-# Table 4.8 and Table 5.3 with short caps, then Debian's ompl_benchmark_statistics must turn every log into its
+# Table 4.8, Table 5.3 and Table 4.2 on the real LEGO recordings with short caps, then Debian's ompl_benchmark_statistics must turn every log into its
 # SQLite database with one row per run. Usage: thesis_smoke.sh SYNERGOS_BENCH ROBOTS_DIR OUT_DIR
 set -euo pipefail
 bench="$1"
@@ -13,11 +13,12 @@ if [ -z "$stats" ]; then
 fi
 rm -rf "$out"
 mkdir -p "$out"
-"$bench" thesis --smoke --runs 1 --only table4_8,table5_3 --robots "$robots" --out "$out" > "$out/bench.txt"
-logs=("$out"/table4_8_*.log "$out"/table5_3.log)
-[ "${#logs[@]}" -eq 5 ] || { echo "expected 5 logs, got ${#logs[@]}"; exit 1; }
+"$bench" thesis --smoke --runs 1 --only table4_8,table5_3,table4_2_recorded --robots "$robots" --out "$out" > "$out/bench.txt"
+logs=("$out"/table4_8_*.log "$out"/table5_3.log "$out"/table4_2_recorded.log)
+[ "${#logs[@]}" -eq 6 ] || { echo "expected 6 logs, got ${#logs[@]}"; exit 1; }
 grep -q "^## Table 4.8 a)" "$out/report.md" || { echo "report.md lacks the Table 4.8 section"; exit 1; }
 grep -q "^## Table 5.3" "$out/report.md" || { echo "report.md lacks the Table 5.3 section"; exit 1; }
+grep -q "^## Table 4.2 — real LEGO" "$out/report.md" || { echo "report.md lacks the recorded Table 4.2 section"; exit 1; }
 /usr/bin/python3 "$stats" -d "$out/benchmark.db" "${logs[@]}" > "$out/stats.txt"
 /usr/bin/python3 - "$out/benchmark.db" <<'PY'
 import sqlite3, sys
@@ -27,8 +28,9 @@ configs = db.execute("SELECT COUNT(*) FROM plannerConfigs").fetchone()[0]
 runs = db.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
 timed = db.execute("SELECT COUNT(*) FROM runs WHERE time IS NOT NULL AND solved IS NOT NULL").fetchone()[0]
 print(f"experiments {experiments}, planner configurations {configs}, runs {runs}")
-# Table 4.8: 4 experiments x 3 configurations; Table 5.3: 1 experiment x 4 configurations.
-assert experiments == 5, experiments
-assert configs == 7, configs
-assert runs == 16 and timed == 16, (runs, timed)
+# Table 4.8: 4 experiments x 3 configurations; Table 5.3 and the recorded Table 4.2: 1 experiment
+# x 4 configurations each.
+assert experiments == 6, experiments
+assert configs == 11, configs
+assert runs == 20 and timed == 20, (runs, timed)
 PY

@@ -244,12 +244,32 @@ TEST(Sampling, BookshelfPicksAmongEightGrasps) {
   EXPECT_EQ(families.size(), 4u);
 }
 
-TEST(FromRecordings, LoadsAndRefusesToSampleUntilFilled) {
+TEST(FromRecordings, RefusesToSampleUntilFilled) {
+  const std::string text = R"({
+    "format": "synergos-task", "format_version": 1, "name": "rec", "kind": "from_recordings",
+    "scene": "../scenes/table.json",
+    "recordings": {"sources": ["a.csv"], "spread": {"position_m": 0.02, "orientation_rad": 0.1}}})";
+  const Task t = ParseTask(text, "rec.json", kTasks);
+  EXPECT_EQ(t.start.left.kind, HandRequirement::Kind::kNone);
+  TaskRng rng(1);
+  EXPECT_THROW(SampleTaskPoses(t, rng), FailedPrecondition);
+}
+
+// The shipped task of the real LEGO recordings has its queries (synergos-recorded-task wrote them
+// from the shared data): both hands of both sets are pose targets, one query per recording that
+// has both arms.
+TEST(FromRecordings, ShippedLegoTaskIsFilled) {
   const Task t = Load("lego_assembly_recorded");
   EXPECT_EQ(t.kind, "from_recordings");
   EXPECT_EQ(t.recordings.sources.size(), 20u);
+  EXPECT_GE(t.recordings.queries.size(), 10u);
+  for (const ConstraintSet* set : {&t.start, &t.goal}) {
+    EXPECT_EQ(set->left.kind, HandRequirement::Kind::kPose);
+    EXPECT_EQ(set->right.kind, HandRequirement::Kind::kPose);
+  }
   TaskRng rng(1);
-  EXPECT_THROW(SampleTaskPoses(t, rng), FailedPrecondition);
+  const TaskPoses p = SampleTaskPoses(t, rng);
+  EXPECT_TRUE(p.start.left.present && p.start.right.present && p.goal.left.present && p.goal.right.present);
 }
 
 TEST(FromRecordings, SamplesAFilledQueryWithinTheSpread) {
