@@ -6,6 +6,7 @@
 // query's start and goal: the base pose and both flange poses in the world. Deterministic: the same
 // recordings give the same file.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -41,12 +42,15 @@ usage: synergos-recorded-task [options]
   --robots-dir DIR robot descriptions (default $SYNERGOS_ROBOTS_DIR, else the repository's robots/)
   --task NAME      the task file robots/madar/tasks/NAME.json (default lego_assembly_recorded)
   --jobs N         mapping threads (default 2); results do not depend on it
+  --source REL     map only this source of the task (repeatable); the written queries are theirs
+  --out FILE       write the task there instead of over the task file
   --dry-run        report the frames, do not write the file
   --help           this text
 )";
 
 struct Options {
-  std::string data_dir, robots_dir, task = "lego_assembly_recorded";
+  std::string data_dir, robots_dir, task = "lego_assembly_recorded", out;
+  std::vector<std::string> only;
   int jobs = 2;
   bool dry_run = false;
 };
@@ -76,6 +80,10 @@ Options Parse(int argc, char** argv) {
     } else if (a == "--jobs") {
       o.jobs = std::stoi(Need(i, argc, argv));
       if (o.jobs < 1) throw InvalidArgument("--jobs", "expected >= 1");
+    } else if (a == "--source") {
+      o.only.push_back(Need(i, argc, argv));
+    } else if (a == "--out") {
+      o.out = Need(i, argc, argv);
     } else if (a == "--dry-run") {
       o.dry_run = true;
     } else {
@@ -108,7 +116,17 @@ int main(int argc, char** argv) {
     const tasks::Task task = tasks::LoadTask(task_path);
     if (task.kind != "from_recordings")
       throw InvalidArgument("--task", "expected a task of kind from_recordings");
-    for (const std::string& src : task.recordings.sources) {
+    std::vector<std::string> chosen = task.recordings.sources;
+    if (!opt.only.empty()) {
+      for (const std::string& src : opt.only) {
+        if (std::find(chosen.begin(), chosen.end(), src) == chosen.end()) {
+          throw InvalidArgument("--source",
+                                "expected one of the task's recordings.sources, got '" + src + "'");
+        }
+      }
+      chosen = opt.only;
+    }
+    for (const std::string& src : chosen) {
       if (!fs::exists(opt.data_dir + "/" + src)) {
         std::printf("skipped: recording %s not found under %s (the shared data is absent); %s unchanged\n",
                     src.c_str(), opt.data_dir.c_str(), task_path.c_str());
@@ -124,7 +142,7 @@ int main(int argc, char** argv) {
     spec.params.base_mode = mapping::BaseMode::kFixedOptimised;
     spec.jobs = opt.jobs;
     std::vector<learning::Source> sources;
-    for (const std::string& src : task.recordings.sources) {
+    for (const std::string& src : chosen) {
       learning::Source s;
       s.recording = demo::ReadAssembly(opt.data_dir, src);
       s.name = src;
@@ -209,10 +227,11 @@ int main(int argc, char** argv) {
       list += (i ? ",\n      " : "\n      ") + queries[i].dump();
     list += "\n    ]";
     text.replace(text.find(mark), mark.size(), list);
-    std::ofstream out(task_path);
+    const std::string out_path = opt.out.empty() ? task_path : opt.out;
+    std::ofstream out(out_path);
     out << text << "\n";
-    if (!out) throw FailedPrecondition("cannot write " + task_path);
-    std::printf("wrote %s\n", task_path.c_str());
+    if (!out) throw FailedPrecondition("cannot write " + out_path);
+    std::printf("wrote %s\n", out_path.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "synergos-recorded-task: %s\n", e.what());
