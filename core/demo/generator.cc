@@ -53,9 +53,10 @@ struct ArmPlan {
   std::string grasp;  // the grasp currently held ("" = none)
 };
 
-ArmPlan RestingArm(const Subject& subject, Side side, TaskRng& rng) {
+// `swivel_base`: the mean base swivel angle (rad); each arm of a recording draws it ± 0.08.
+ArmPlan RestingArm(const Subject& subject, Side side, TaskRng& rng, double swivel_base = 0.30) {
   ArmPlan arm(RestHandPose(subject, side));
-  arm.swivel_base = 0.30 + rng.Uniform(-0.08, 0.08);
+  arm.swivel_base = swivel_base + rng.Uniform(-0.08, 0.08);
   arm.hand_keys.push_back({0.0, RelaxedHandPosture()});
   return arm;
 }
@@ -153,7 +154,9 @@ Recording GenerateBimanual(const tasks::Task& task, const Subject& subject, int 
   const double scale = RobotToHumanScale(subject);
   auto to_human = [&](const Eigen::Isometry3d& world) { return RobotBaseToHuman(subject, base_inv * world); };
   const double speed = rng.Uniform(0.9, 1.15);
-  ArmPlan arms[2] = {RestingArm(subject, Side::kLeft, rng), RestingArm(subject, Side::kRight, rng)};
+  const double swivel = task.demonstration.elbow_swivel_rad;
+  ArmPlan arms[2] = {RestingArm(subject, Side::kLeft, rng, swivel),
+                     RestingArm(subject, Side::kRight, rng, swivel)};
   for (const tasks::Grasp& g : task.grasps) arms[g.hand == tasks::Hand::kLeft ? 0 : 1].has_hand = true;
   const bool from_start = task.demonstration.begin == "start";
   if (from_start) {

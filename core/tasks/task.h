@@ -156,6 +156,10 @@ struct DemonstrationSpec {
   /// objects) or "start" (each hand already holds its start-set grasp, as the thesis's Table 4.2
   /// queries start: the recording is the task motion alone). Default "rest".
   std::string begin = "rest";
+  /// bimanual: the mean base swivel angle of the generated elbows (docs/generated-demonstrations.md,
+  /// "The human model"), rad, in [0, π/2]; each arm of a recording draws it ± 0.08 rad. Default
+  /// 0.30 (elbows low and slightly out).
+  double elbow_swivel_rad = 0.30;
   std::vector<DemoPhase> phases;
   int targets = 10;                                    ///< free_movement: targets per recording
   double duration_lo = 0.8, duration_hi = 1.3;         ///< free_movement: s per movement

@@ -452,8 +452,9 @@ class TaskParser {
 
   void ParseDemonstration(const Json& j, Task& task) {
     const std::string where = "demonstration";
-    CheckKeys(j, {"style", "begin", "phases", "targets", "duration_s", "walk_speed_mps", "reach_start_fraction",
-                  "reach_duration_s"},
+    CheckKeys(j,
+              {"style", "begin", "elbow_swivel_rad", "phases", "targets", "duration_s", "walk_speed_mps",
+               "reach_start_fraction", "reach_duration_s"},
               where);
     DemonstrationSpec& d = task.demonstration;
     d.style = String(j, "style", where, true);
@@ -466,6 +467,16 @@ class TaskParser {
         Fail(Join(where, "begin"), "expected \"rest\" or \"start\", got \"" + d.begin + "\"");
       }
       if (d.style != "bimanual") Fail(Join(where, "begin"), "only a bimanual demonstration has a begin");
+    }
+    if (j.contains("elbow_swivel_rad")) {
+      d.elbow_swivel_rad = Number(j["elbow_swivel_rad"], Join(where, "elbow_swivel_rad"));
+      if (!(d.elbow_swivel_rad >= 0.0 && d.elbow_swivel_rad <= M_PI / 2)) {
+        Fail(Join(where, "elbow_swivel_rad"),
+             "expected an angle in [0, pi/2] rad, got " + std::to_string(d.elbow_swivel_rad));
+      }
+      if (d.style != "bimanual") {
+        Fail(Join(where, "elbow_swivel_rad"), "only a bimanual demonstration has an elbow swivel");
+      }
     }
     if (j.contains("phases")) {
       const Json& ps = j["phases"];

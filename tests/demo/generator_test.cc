@@ -246,6 +246,36 @@ TEST(Generator, TableTasksBeginWithTheObjectsGrasped) {
   EXPECT_LT((b.right.wrist.values.front() - RestHandPose(s, Side::kRight).translation()).norm(), 0.05);
 }
 
+// The task file's elbow swivel (demonstration.elbow_swivel_rad) turns the generated elbows out
+// about the shoulder-wrist axis and changes nothing else: the same draws, the same wrist path.
+TEST(Generator, ElbowSwivelOfTheTaskFileTurnsOnlyTheElbows) {
+  const Subject& s = FindSubject("P50M");
+  tasks::Task low = Load("assembly");
+  low.demonstration.elbow_swivel_rad = 0.30;
+  tasks::Task high = low;
+  high.demonstration.elbow_swivel_rad = 1.10;
+  EXPECT_EQ(tasks::Task().demonstration.elbow_swivel_rad, 0.30);  // the default
+  const Recording a = GenerateTaskDemonstration(low, s, 0, GeneratorParams{});
+  const Recording b = GenerateTaskDemonstration(high, s, 0, GeneratorParams{});
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    const double out = side == Side::kLeft ? 1 : -1;
+    ASSERT_EQ(a.arm(side).wrist.values.size(), b.arm(side).wrist.values.size());
+    const std::size_t n = a.arm(side).wrist.values.size();
+    double up = 0.0, outward = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_LT((a.arm(side).wrist.values[i] - b.arm(side).wrist.values[i]).norm(), 1e-12) << i;
+      const Eigen::Vector3d ea = a.arm(side).elbow.values[i], eb = b.arm(side).elbow.values[i];
+      EXPECT_NEAR((ea - a.arm(side).shoulder.values[i]).norm(), (eb - b.arm(side).shoulder.values[i]).norm(),
+                  1e-9);
+      EXPECT_GT((ea - eb).norm(), 0.02) << i;
+      up += (eb.z() - ea.z()) / static_cast<double>(n);
+      outward += out * (eb.y() - ea.y()) / static_cast<double>(n);
+    }
+    EXPECT_GT(up, 0.03) << "elbows raised";
+    EXPECT_GT(outward, 0.03) << "elbows out";
+  }
+}
+
 TEST(Generator, MirroredFreeMovement) {
   const tasks::Task t = Load("free_movement");
   const Recording r = GenerateTaskDemonstration(t, FindSubject("P95M"), 1, GeneratorParams{});

@@ -344,6 +344,13 @@ TEST(Malformed, ErrorsNameFileAndField) {
       {R"({"format": "synergos-task", "format_version": 1, "name": "t", "scene": "../scenes/table.json",
            "start": {}, "goal": {}, "demonstration": {"style": "dance"}})",
        "bad.json: demonstration.style"},
+      {R"({"format": "synergos-task", "format_version": 1, "name": "t", "scene": "../scenes/table.json",
+           "start": {}, "goal": {}, "demonstration": {"style": "bimanual", "elbow_swivel_rad": 2.0,
+           "phases": [{"name": "p", "to": "goal", "duration_s": [1, 2]}]}})",
+       "bad.json: demonstration.elbow_swivel_rad: expected an angle in [0, pi/2] rad"},
+      {R"({"format": "synergos-task", "format_version": 1, "name": "t", "scene": "../scenes/table.json",
+           "start": {}, "goal": {}, "demonstration": {"style": "free_movement", "elbow_swivel_rad": 0.5}})",
+       "bad.json: demonstration.elbow_swivel_rad: only a bimanual demonstration"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.text);
