@@ -2,7 +2,7 @@
 // Assembly, Pouring, Box and Bottle task files, drawn as in the experiments (N_c draws through the
 // closed-form IK, server/goals.h), give arm configurations that are collision-free in the task's
 // world (grasped objects attached, the table), the branch filter changes only the branch, and a
-// Table 4.2 plan with the task's own synergies (Pouring) solves deterministically.
+// Table 4.2 plan with the task's own synergies (Pouring, Assembly) solves deterministically.
 
 #include <gtest/gtest.h>
 
@@ -136,11 +136,17 @@ TEST(TaskQueries, BranchFilterOnlyChangesTheBranch) {
   EXPECT_LE(p.valid, f.valid);
 }
 
-// A Table 4.2 plan with the task's own synergies (ZOS-RRTConnect in B_k of the Pouring model) solves,
-// in deterministic mode twice with the same path, and the path is collision-free.
-TEST(TaskPlan, PouringWithItsOwnSynergiesSolvesDeterministically) {
-  const TaskWorld tw = BuildTaskWorld(Madar(), kRobots, "pouring");
-  const auto box = Box("pouring");
+// A Table 4.2 plan with the task's own synergies (ZOS-RRTConnect in B_k of the task's model, the
+// queries selected as in the experiment: N_c = 100 draws, n_c = 10 closest to B_k) solves, in
+// deterministic mode twice with the same path, and the path is collision-free. Assembly: its
+// demonstrations and the task sets share one IK branch family of MADAR's arms (docs/tasks.md, the
+// elbow swivel), so start and goal are connected inside B_k.
+class TaskPlan : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(TaskPlan, OwnSynergiesSolveDeterministically) {
+  const std::string task = GetParam();
+  const TaskWorld tw = BuildTaskWorld(Madar(), kRobots, task);
+  const auto box = Box(task);
   const server::TaskSets sets = Sample(tw, *box, 100, 4200);
   const SetCount start = Count(tw, sets.start, *box), goal = Count(tw, sets.goal, *box);
   ASSERT_GE(start.projectable, 1) << Describe(start);
@@ -173,7 +179,16 @@ TEST(TaskPlan, PouringWithItsOwnSynergiesSolvesDeterministically) {
       EXPECT_TRUE(gc.CheckMotion(a.path[i - 1], a.path[i])) << i;
     }
   }
+  // The plan's ends are the selected query's: a start and a goal candidate of the task's sets.
+  auto among = [](const Eigen::VectorXd& q, const std::vector<Eigen::VectorXd>& set) {
+    return std::any_of(set.begin(), set.end(),
+                       [&](const Eigen::VectorXd& c) { return c.isApprox(q, 1e-12); });
+  };
+  EXPECT_TRUE(among(a.path.front(), sets.start));
+  EXPECT_TRUE(among(a.path.back(), sets.goal));
 }
+
+INSTANTIATE_TEST_SUITE_P(Table42, TaskPlan, ::testing::Values("pouring", "assembly"));
 
 }  // namespace
 }  // namespace synergos::bench
