@@ -28,7 +28,8 @@ const robot::Group* FindGroupOrNull(const robot::RobotModel& robot, const std::s
 std::vector<int> ArmChain(const robot::RobotModel& robot, const std::string& side) {
   std::vector<int> vars = robot.FindGroup(side + "_arm").variables;
   std::sort(vars.begin(), vars.end(), [&](int a, int b) {
-    return robot.variables()[static_cast<std::size_t>(a)].joint < robot.variables()[static_cast<std::size_t>(b)].joint;
+    return robot.variables()[static_cast<std::size_t>(a)].joint <
+           robot.variables()[static_cast<std::size_t>(b)].joint;
   });
   return vars;
 }
@@ -72,85 +73,157 @@ std::string ArmOfLink(const robot::RobotModel& robot, const std::string& link, c
   for (const char* side : {"left", "right"}) {
     if (IsCarriedBy(robot, id, robot.FindLink(std::string(side) + "_flange"))) return side;
   }
-  throw InvalidArgument(field, "expected a link carried by 'left_flange' or 'right_flange', got '" + link + "'");
+  throw InvalidArgument(field,
+                        "expected a link carried by 'left_flange' or 'right_flange', got '" + link + "'");
 }
 
-std::vector<Eigen::VectorXd> SolveFlangeTargets(const robot::RobotModelPtr& model, const std::vector<FlangeTarget>& targets,
+namespace {
+
+// One arm's IK data, looked up once: its variables in chain order, the link its IK frame is based
+// on, and its joint limits.
+struct ArmIk {
+  std::string side;
+  std::vector<int> vars;
+  int base_link = -1;
+  ik::Vector6d lower, upper;
+};
+
+ArmIk MakeArmIk(const robot::RobotModel& robot, const std::string& side) {
+  ArmIk a;
+  a.side = side;
+  a.vars = ArmChain(robot, side);
+  a.base_link = robot.FindLink(side + "_arm_base_link");
+  for (int j = 0; j < 6; ++j) {
+    const robot::Variable& v =
+        robot.variables()[static_cast<std::size_t>(a.vars[static_cast<std::size_t>(j)])];
+    a.lower[j] = v.limits.lower;
+    a.upper[j] = v.limits.upper;
+  }
+  return a;
+}
+
+// The IK solutions of one arm for a world flange pose, each joint the 2π copy nearest to `state`'s
+// value, nearest to `state` first. False (and `reason`) when none lies within the limits.
+bool SolveArm(const ArmIk& arm, const Eigen::Isometry3d& world_arm_base,
+              const Eigen::Isometry3d& world_flange, const Eigen::VectorXd& state,
+              std::vector<ik::Vector6d>& out, std::string* reason) {
+  Eigen::Isometry3d local = world_arm_base.inverse() * world_flange;
+  local.linear() = Eigen::Quaterniond(local.linear()).normalized().toRotationMatrix();
+  ik::Ur5IkOptions options;
+  ik::Vector6d seed;
+  for (int j = 0; j < 6; ++j) seed[j] = state[arm.vars[static_cast<std::size_t>(j)]];
+  options.lower = arm.lower;
+  options.upper = arm.upper;
+  options.seed = seed;
+  const ik::Ur5IkResult result = ik::SolveUr5Ik(local, options);
+  if (result.status != ik::Ur5IkStatus::kSolved || result.solutions.empty()) {
+    if (reason != nullptr) {
+      *reason = arm.side + "_flange: " +
+                (result.status == ik::Ur5IkStatus::kOutsideLimits
+                     ? "the pose is reachable, but no solution lies within the joint limits"
+                     : "no configuration of '" + arm.side + "_arm' reaches the pose");
+    }
+    return false;
+  }
+  std::vector<std::pair<double, ik::Vector6d>> ranked;
+  ranked.reserve(result.solutions.size());
+  for (ik::Ur5IkSolution s : result.solutions) {
+    for (int j = 0; j < 6; ++j) s.q[j] = NearestCopy(s.q[j], seed[j], options.lower[j], options.upper[j]);
+    ranked.emplace_back((s.q - seed).squaredNorm(), s.q);
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  out.clear();
+  for (const auto& r : ranked) out.push_back(r.second);
+  return true;
+}
+
+// The combinations of the arms' solutions (arm 0's index fastest), ranked by the summed squared
+// distance to `state` (ties in enumeration order), at most `max_results`: each combination as its
+// arms' solution indices, `arms.size()` entries per combination.
+std::vector<std::size_t> RankCombinations(const std::vector<const ArmIk*>& arms,
+                                          const std::vector<std::vector<ik::Vector6d>>& q,
+                                          const Eigen::VectorXd& state, std::size_t max_results) {
+  std::size_t total = 1;
+  for (const auto& s : q) total *= s.size();
+  std::vector<std::pair<double, std::size_t>> ranked;
+  ranked.reserve(total);
+  std::vector<std::size_t> index(arms.size(), 0);
+  for (std::size_t id = 0; id < total; ++id) {
+    // Summed in the same order as a full state's coordinates were (arm by arm, joint by joint).
+    double d = 0.0;
+    for (std::size_t a = 0; a < arms.size(); ++a) {
+      const ik::Vector6d& v = q[a][index[a]];
+      for (int j = 0; j < 6; ++j) {
+        const double diff = v[j] - state[arms[a]->vars[static_cast<std::size_t>(j)]];
+        d += diff * diff;
+      }
+    }
+    ranked.emplace_back(d, id);
+    for (std::size_t a = 0; a < arms.size(); ++a) {
+      if (++index[a] < q[a].size()) break;
+      index[a] = 0;
+    }
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  const std::size_t n = std::min(max_results, ranked.size());
+  std::vector<std::size_t> out;
+  out.reserve(n * arms.size());
+  for (std::size_t r = 0; r < n; ++r) {
+    std::size_t id = ranked[r].second;
+    for (std::size_t a = 0; a < arms.size(); ++a) {
+      out.push_back(id % q[a].size());
+      id /= q[a].size();
+    }
+  }
+  return out;
+}
+
+// `state` with each arm's joints set to combination `combo` (arms.size() solution indices).
+void SetCombination(const std::vector<const ArmIk*>& arms, const std::vector<std::vector<ik::Vector6d>>& q,
+                    const std::size_t* combo, Eigen::VectorXd& state) {
+  for (std::size_t a = 0; a < arms.size(); ++a) {
+    const ik::Vector6d& v = q[a][combo[a]];
+    for (int j = 0; j < 6; ++j) state[arms[a]->vars[static_cast<std::size_t>(j)]] = v[j];
+  }
+}
+
+}  // namespace
+
+std::vector<Eigen::VectorXd> SolveFlangeTargets(const robot::RobotModelPtr& model,
+                                                const std::vector<FlangeTarget>& targets,
                                                 const Eigen::VectorXd& state, std::size_t max_results,
                                                 std::string* reason) {
   const robot::RobotModel& robot = *model;
   robot::Kinematics kin(model);
-  const std::vector<Eigen::Isometry3d> poses = kin.ComputeLinkPoses(state);
-  struct ArmSolutions {
-    std::vector<int> vars;
-    std::vector<ik::Vector6d> q;  // nearest to the state first
-  };
-  std::vector<ArmSolutions> arms;
-  for (const FlangeTarget& t : targets) {
-    ArmSolutions a;
-    a.vars = ArmChain(robot, t.side);
-    const int arm_base = robot.FindLink(t.side + "_arm_base_link");
-    Eigen::Isometry3d local = poses[static_cast<std::size_t>(arm_base)].inverse() * t.world_flange;
-    local.linear() = Eigen::Quaterniond(local.linear()).normalized().toRotationMatrix();
-    ik::Ur5IkOptions options;
-    ik::Vector6d seed;
-    for (int j = 0; j < 6; ++j) {
-      const robot::Variable& v = robot.variables()[static_cast<std::size_t>(a.vars[static_cast<std::size_t>(j)])];
-      options.lower[j] = v.limits.lower;
-      options.upper[j] = v.limits.upper;
-      seed[j] = state[a.vars[static_cast<std::size_t>(j)]];
-    }
-    options.seed = seed;
-    const ik::Ur5IkResult result = ik::SolveUr5Ik(local, options);
-    if (result.status != ik::Ur5IkStatus::kSolved || result.solutions.empty()) {
-      if (reason != nullptr) {
-        *reason = t.side + "_flange: " +
-                  (result.status == ik::Ur5IkStatus::kOutsideLimits
-                       ? "the pose is reachable, but no solution lies within the joint limits"
-                       : "no configuration of '" + t.side + "_arm' reaches the pose");
-      }
+  const std::vector<Eigen::Isometry3d>& poses = kin.ComputeLinkPoses(state);
+  std::vector<ArmIk> info;
+  info.reserve(targets.size());
+  std::vector<const ArmIk*> arms;
+  std::vector<std::vector<ik::Vector6d>> q(targets.size());
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    info.push_back(MakeArmIk(robot, targets[t].side));
+    arms.push_back(&info.back());
+    if (!SolveArm(info.back(), poses[static_cast<std::size_t>(info.back().base_link)],
+                  targets[t].world_flange, state, q[t], reason)) {
       return {};
     }
-    std::vector<std::pair<double, ik::Vector6d>> ranked;
-    for (ik::Ur5IkSolution s : result.solutions) {
-      for (int j = 0; j < 6; ++j) s.q[j] = NearestCopy(s.q[j], seed[j], options.lower[j], options.upper[j]);
-      ranked.emplace_back((s.q - seed).squaredNorm(), s.q);
-    }
-    std::stable_sort(ranked.begin(), ranked.end(),
-                     [](const auto& x, const auto& y) { return x.first < y.first; });
-    for (const auto& r : ranked) a.q.push_back(r.second);
-    arms.push_back(std::move(a));
   }
-  // Every combination, ranked by the summed distance to the state.
-  std::vector<std::pair<double, Eigen::VectorXd>> all;
-  std::vector<std::size_t> index(arms.size(), 0);
-  for (;;) {
-    Eigen::VectorXd s = state;
-    double d = 0.0;
-    for (std::size_t a = 0; a < arms.size(); ++a) {
-      const ik::Vector6d& q = arms[a].q[index[a]];
-      for (int j = 0; j < 6; ++j) {
-        const int v = arms[a].vars[static_cast<std::size_t>(j)];
-        d += (q[j] - state[v]) * (q[j] - state[v]);
-        s[v] = q[j];
-      }
-    }
-    all.emplace_back(d, std::move(s));
-    std::size_t a = 0;
-    for (; a < arms.size(); ++a) {
-      if (++index[a] < arms[a].q.size()) break;
-      index[a] = 0;
-    }
-    if (a == arms.size()) break;
-  }
-  std::stable_sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  const std::vector<std::size_t> combos = RankCombinations(arms, q, state, max_results);
   std::vector<Eigen::VectorXd> out;
-  for (std::size_t i = 0; i < all.size() && i < max_results; ++i) out.push_back(std::move(all[i].second));
+  const std::size_t n = arms.empty() ? 1 : combos.size() / arms.size();
+  for (std::size_t r = 0; r < n && r < max_results; ++r) {
+    Eigen::VectorXd s = state;
+    SetCombination(arms, q, combos.data() + r * arms.size(), s);
+    out.push_back(std::move(s));
+  }
   return out;
 }
 
-FlangeTarget FlangeTargetOfLink(const robot::RobotModelPtr& model, const scene::Scene& scene, const std::string& link,
-                                const Eigen::Isometry3d& pose, const std::string& frame, const Eigen::VectorXd& state,
+FlangeTarget FlangeTargetOfLink(const robot::RobotModelPtr& model, const scene::Scene& scene,
+                                const std::string& link, const Eigen::Isometry3d& pose,
+                                const std::string& frame, const Eigen::VectorXd& state,
                                 const std::string& field) {
   const robot::RobotModel& robot = *model;
   FlangeTarget t;
@@ -169,8 +242,9 @@ FlangeTarget FlangeTargetOfLink(const robot::RobotModelPtr& model, const scene::
   }
   robot::Kinematics kin(model);
   const std::vector<Eigen::Isometry3d>& poses = kin.ComputeLinkPoses(state);
-  const Eigen::Isometry3d flange_from_link = poses[static_cast<std::size_t>(robot.FindLink(t.side + "_flange"))].inverse() *
-                                             poses[static_cast<std::size_t>(robot.FindLink(link))];
+  const Eigen::Isometry3d flange_from_link =
+      poses[static_cast<std::size_t>(robot.FindLink(t.side + "_flange"))].inverse() *
+      poses[static_cast<std::size_t>(robot.FindLink(link))];
   t.world_flange = world_from_frame * pose * flange_from_link.inverse();
   return t;
 }
@@ -178,11 +252,21 @@ FlangeTarget FlangeTargetOfLink(const robot::RobotModelPtr& model, const scene::
 TaskSets SampleTaskSets(const robot::RobotModelPtr& model, const robot::Group& group, const tasks::Task& task,
                         const Eigen::VectorXd& state, int draws, std::uint64_t seed,
                         const Eigen::VectorXd* branch_reference,
-                        const std::function<bool(const Eigen::VectorXd&)>& accept) {
+                        const std::function<bool(const Eigen::VectorXd&)>& accept,
+                        const std::function<bool(const std::string&, const Eigen::VectorXd&)>& accept_arm) {
   const robot::RobotModel& robot = *model;
   const std::vector<std::string> arms = GroupArms(robot, group);
   robot::Kinematics kin(model);
-  const Eigen::Isometry3d world_from_base = kin.ComputeLinkPoses(state)[static_cast<std::size_t>(robot.FindLink("base_link"))];
+  const std::vector<Eigen::Isometry3d>& link_poses = kin.ComputeLinkPoses(state);
+  const Eigen::Isometry3d world_from_base = link_poses[static_cast<std::size_t>(robot.FindLink("base_link"))];
+  // Looked up once: the arms' IK data and the world poses of their bases, which no arm joint moves
+  // (so they are the same for `state` and for the branch reference below).
+  std::vector<ArmIk> arm_ik;
+  std::vector<Eigen::Isometry3d> world_arm_base;
+  for (const std::string& side : arms) {
+    arm_ik.push_back(MakeArmIk(robot, side));
+    world_arm_base.push_back(link_poses[static_cast<std::size_t>(arm_ik.back().base_link)]);
+  }
   auto needs = [&](const tasks::ConstraintSet& set, tasks::Hand hand) {
     return set.hand(hand).kind != tasks::HandRequirement::Kind::kNone;
   };
@@ -190,48 +274,103 @@ TaskSets SampleTaskSets(const robot::RobotModelPtr& model, const robot::Group& g
     for (tasks::Hand hand : {tasks::Hand::kLeft, tasks::Hand::kRight}) {
       const std::string side = tasks::HandName(hand);
       if (needs(*set, hand) && std::find(arms.begin(), arms.end(), side) == arms.end()) {
-        throw InvalidArgument("group", "task '" + task.name + "' moves the " + side + " arm; group '" + group.name +
-                                           "' does not contain '" + side + "_arm' (use e.g. 'arms')");
+        throw InvalidArgument("group", "task '" + task.name + "' moves the " + side + " arm; group '" +
+                                           group.name + "' does not contain '" + side +
+                                           "_arm' (use e.g. 'arms')");
       }
     }
   }
   TaskSets sets;
   tasks::TaskRng rng(seed);
   const Eigen::VectorXd fixed = robot.GetGroupValues(group, state);
-  auto solve = [&](const tasks::SetPoses& poses, const tasks::ConstraintSet& set, std::vector<Eigen::VectorXd>& out,
-                   int& unreachable) {
-    std::vector<FlangeTarget> targets;
+  // The state whose targeted arms hold the branch reference, per set of targeted arms (bit k: arm_ik[k]).
+  std::vector<Eigen::VectorXd> nearest_to(std::size_t{1} << arm_ik.size());
+  std::vector<const ArmIk*> targeted;
+  std::vector<std::size_t> which;
+  std::vector<std::vector<ik::Vector6d>> q;
+  std::vector<std::vector<signed char>>
+      arm_verdict;  // per targeted arm and solution: 0 unknown, 1 kept, -1 rejected
+  Eigen::VectorXd candidate;
+  auto solve = [&](const tasks::SetPoses& poses, const tasks::ConstraintSet& set,
+                   std::vector<Eigen::VectorXd>& out, int& unreachable) {
+    targeted.clear();
+    which.clear();
+    std::size_t mask = 0;
+    std::vector<Eigen::Isometry3d> world_flange;
     for (tasks::Hand hand : {tasks::Hand::kLeft, tasks::Hand::kRight}) {
       if (!needs(set, hand) || !poses.hand(hand).present) continue;
-      targets.push_back({tasks::HandName(hand), world_from_base * poses.hand(hand).flange_in_base});
+      const std::size_t k =
+          static_cast<std::size_t>(std::find(arms.begin(), arms.end(), tasks::HandName(hand)) - arms.begin());
+      targeted.push_back(&arm_ik[k]);
+      which.push_back(k);
+      mask |= std::size_t{1} << k;
+      world_flange.push_back(world_from_base * poses.hand(hand).flange_in_base);
     }
-    if (targets.empty()) {
+    if (targeted.empty()) {
       if (out.empty()) out.push_back(fixed);
       return;
     }
-    std::string reason;
     // The reference differs from the state in the targeted arms only, whose joints the IK
     // replaces: the base (and so the world targets) and every other coordinate are the state's.
-    Eigen::VectorXd nearest_to = state;
-    if (branch_reference != nullptr) {
-      if (branch_reference->size() != state.size()) {
-        throw InvalidArgument("branch_reference", "expected a full state of " + std::to_string(state.size()) +
-                                                      " coordinates, got " + std::to_string(branch_reference->size()));
-      }
-      for (const FlangeTarget& t : targets) {
-        const robot::Group& arm = robot.FindGroup(t.side + "_arm");
-        robot.SetGroupValues(arm, robot.GetGroupValues(arm, *branch_reference), nearest_to);
+    Eigen::VectorXd& reference = nearest_to[mask];
+    if (reference.size() == 0) {
+      reference = state;
+      if (branch_reference != nullptr) {
+        if (branch_reference->size() != state.size()) {
+          throw InvalidArgument("branch_reference", "expected a full state of " +
+                                                        std::to_string(state.size()) + " coordinates, got " +
+                                                        std::to_string(branch_reference->size()));
+        }
+        for (const ArmIk* a : targeted) {
+          for (int v : a->vars) reference[v] = (*branch_reference)[v];
+        }
       }
     }
-    const std::vector<Eigen::VectorXd> solved =
-        SolveFlangeTargets(model, targets, nearest_to, accept ? std::size_t{64} : std::size_t{1}, &reason);
-    for (const Eigen::VectorXd& q : solved) {
-      if (accept && !accept(q)) continue;
-      out.push_back(robot.GetGroupValues(group, q));
-      return;
+    std::string reason;
+    q.resize(targeted.size());
+    for (std::size_t a = 0; a < targeted.size(); ++a) {
+      if (!SolveArm(*targeted[a], world_arm_base[which[a]], world_flange[a], reference, q[a], &reason)) {
+        ++unreachable;
+        if (sets.first_reason.empty()) sets.first_reason = reason;
+        return;
+      }
+    }
+    // Of every combination of the arms' solutions, nearest to the reference first, the first one
+    // `accept` takes. A combination holding a solution that `accept_arm` rejected is skipped: the
+    // caller guarantees that `accept` would reject it too.
+    const std::vector<std::size_t> combos =
+        RankCombinations(targeted, q, reference, accept ? std::size_t{64} : std::size_t{1});
+    const bool prune = accept && accept_arm && targeted.size() > 1;
+    if (prune) {
+      arm_verdict.resize(targeted.size());
+      for (std::size_t a = 0; a < targeted.size(); ++a) arm_verdict[a].assign(q[a].size(), 0);
+    }
+    candidate = reference;
+    for (std::size_t c = 0; c < combos.size(); c += targeted.size()) {
+      const std::size_t* combo = combos.data() + c;
+      if (prune) {
+        bool rejected = false;
+        for (std::size_t a = 0; a < targeted.size() && !rejected; ++a)
+          rejected = arm_verdict[a][combo[a]] < 0;
+        if (rejected) continue;
+      }
+      SetCombination(targeted, q, combo, candidate);
+      if (!accept || accept(candidate)) {
+        out.push_back(robot.GetGroupValues(group, candidate));
+        return;
+      }
+      if (prune) {
+        // Until one arm explains the rejection (an arm whose verdict is left unknown is asked when
+        // a later rejected combination holds its solution).
+        for (std::size_t a = 0; a < targeted.size(); ++a) {
+          signed char& v = arm_verdict[a][combo[a]];
+          if (v == 0) v = accept_arm(targeted[a]->side, candidate) ? 1 : -1;
+          if (v < 0) break;
+        }
+      }
     }
     ++unreachable;
-    if (sets.first_reason.empty()) sets.first_reason = solved.empty() ? reason : "no IK solution accepted";
+    if (sets.first_reason.empty()) sets.first_reason = "no IK solution accepted";
   };
   for (int i = 0; i < draws; ++i) {
     const tasks::TaskPoses poses = tasks::SampleTaskPoses(task, rng);
@@ -247,11 +386,13 @@ tasks::Task LoadNamedTask(const std::string& robots_dir, const std::string& robo
   const bool ok = !name.empty() && name.size() <= 128 && std::all_of(name.begin(), name.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
   });
-  if (!ok) throw InvalidArgument(field, "expected a task name of [A-Za-z0-9_-], got '" + name.substr(0, 160) + "'");
+  if (!ok)
+    throw InvalidArgument(field, "expected a task name of [A-Za-z0-9_-], got '" + name.substr(0, 160) + "'");
   const std::filesystem::path path = std::filesystem::path(robots_dir) / robot / "tasks" / (name + ".json");
   if (!std::filesystem::exists(path)) {
     std::string known;
-    for (const std::string& f : tasks::ListTaskFiles((std::filesystem::path(robots_dir) / robot / "tasks").string())) {
+    for (const std::string& f :
+         tasks::ListTaskFiles((std::filesystem::path(robots_dir) / robot / "tasks").string())) {
       known += (known.empty() ? "" : ", ") + std::filesystem::path(f).stem().string();
     }
     throw NotFound(field + ": no task '" + name + "' (known: " + known + ")");

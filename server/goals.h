@@ -34,15 +34,17 @@ struct FlangeTarget {
 /// solution within the limits (other coordinates, the base among them, as in `state`). All
 /// combinations of the arms' solutions, nearest to `state` first, at most `max_results`. Empty
 /// when an arm cannot reach its target; `reason` (when not null) then says which and why.
-std::vector<Eigen::VectorXd> SolveFlangeTargets(const robot::RobotModelPtr& robot, const std::vector<FlangeTarget>& targets,
+std::vector<Eigen::VectorXd> SolveFlangeTargets(const robot::RobotModelPtr& robot,
+                                                const std::vector<FlangeTarget>& targets,
                                                 const Eigen::VectorXd& state, std::size_t max_results,
                                                 std::string* reason);
 
 /// World pose of `link` wanted at `pose` (in `frame`: "world" or empty, a scene frame, or a scene
 /// object) turned into the flange's world pose, with the flange -> link transform taken at `state`.
 /// @throws NotFound naming `field` for an unknown frame.
-FlangeTarget FlangeTargetOfLink(const robot::RobotModelPtr& robot, const scene::Scene& scene, const std::string& link,
-                                const Eigen::Isometry3d& pose, const std::string& frame, const Eigen::VectorXd& state,
+FlangeTarget FlangeTargetOfLink(const robot::RobotModelPtr& robot, const scene::Scene& scene,
+                                const std::string& link, const Eigen::Isometry3d& pose,
+                                const std::string& frame, const Eigen::VectorXd& state,
                                 const std::string& field);
 
 /// The start and goal sets of a task, as group configurations over `state`: `draws` queries of
@@ -52,16 +54,25 @@ FlangeTarget FlangeTargetOfLink(const robot::RobotModelPtr& robot, const scene::
 /// solutions (all combinations of the arms' branches) the one nearest to `branch_reference` is
 /// taken (full state; null: `state`), e.g. a human-like posture so that every draw uses the arms'
 /// human-like branch; with `accept`, the nearest one it accepts (full state), e.g. collision-free.
+/// `accept_arm` (optional, used with `accept` when a set targets both arms) only saves calls of
+/// `accept`: called with a side ("left" or "right") and a full state `accept` has just rejected, it
+/// may return false only when `accept` rejects every state with that arm's joints as in this one,
+/// whatever the other arm's (e.g. that arm collides with the body or the scene); the remaining
+/// combinations with that arm's solution are then skipped. The sets are the same with or without it.
+/// Setup (kinematics, the arms' base poses) is done once per call; per draw only the combination
+/// taken is built as a full state.
 struct TaskSets {
   std::vector<Eigen::VectorXd> start, goal;  ///< group order
   int draws = 0;
   int unreachable_start = 0, unreachable_goal = 0;
   std::string first_reason;  ///< why the first skipped draw was skipped
 };
-TaskSets SampleTaskSets(const robot::RobotModelPtr& robot, const robot::Group& group, const tasks::Task& task,
-                        const Eigen::VectorXd& state, int draws, std::uint64_t seed,
-                        const Eigen::VectorXd* branch_reference = nullptr,
-                        const std::function<bool(const Eigen::VectorXd&)>& accept = nullptr);
+TaskSets SampleTaskSets(
+    const robot::RobotModelPtr& robot, const robot::Group& group, const tasks::Task& task,
+    const Eigen::VectorXd& state, int draws, std::uint64_t seed,
+    const Eigen::VectorXd* branch_reference = nullptr,
+    const std::function<bool(const Eigen::VectorXd&)>& accept = nullptr,
+    const std::function<bool(const std::string& side, const Eigen::VectorXd&)>& accept_arm = nullptr);
 
 /// Loads `<robots_dir>/<robot>/tasks/<name>.json`. @throws NotFound naming `field`; InvalidArgument
 /// for a malformed name (anything but [A-Za-z0-9_-]).

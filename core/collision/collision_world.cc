@@ -636,6 +636,48 @@ PairSetPtr CollisionWorld::PairsForActiveLinks(const std::vector<int>& active_li
   return impl_->MakePairSet(std::move(pairs));
 }
 
+namespace {
+
+// 1 per body of `bodies`; @throws InvalidArgument naming `field`[i] for an index out of range.
+std::vector<char> BodyMask(int num_bodies, const std::vector<int>& bodies, const std::string& field) {
+  std::vector<char> mask(static_cast<std::size_t>(num_bodies), 0);
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const int b = bodies[i];
+    if (b < 0 || b >= num_bodies) {
+      throw InvalidArgument(
+          field + "[" + std::to_string(i) + "]",
+          "expected a body index in [0, " + std::to_string(num_bodies) + "), got " + std::to_string(b));
+    }
+    mask[static_cast<std::size_t>(b)] = 1;
+  }
+  return mask;
+}
+
+}  // namespace
+
+PairSetPtr CollisionWorld::PairsBetween(const PairSet& pairs, const std::vector<int>& bodies_a,
+                                        const std::vector<int>& bodies_b) const {
+  const std::vector<char> a = BodyMask(num_bodies(), bodies_a, "bodies_a");
+  const std::vector<char> b = BodyMask(num_bodies(), bodies_b, "bodies_b");
+  std::vector<std::pair<int, int>> kept;
+  for (const auto& p : pairs.pairs) {
+    const std::size_t x = static_cast<std::size_t>(p.first), y = static_cast<std::size_t>(p.second);
+    if ((a[x] && b[y]) || (a[y] && b[x])) kept.push_back(p);
+  }
+  return impl_->MakePairSet(std::move(kept));
+}
+
+PairSetPtr CollisionWorld::PairsWithout(const PairSet& pairs, const std::vector<int>& bodies) const {
+  const std::vector<char> excluded = BodyMask(num_bodies(), bodies, "bodies");
+  std::vector<std::pair<int, int>> kept;
+  for (const auto& p : pairs.pairs) {
+    if (!excluded[static_cast<std::size_t>(p.first)] && !excluded[static_cast<std::size_t>(p.second)]) {
+      kept.push_back(p);
+    }
+  }
+  return impl_->MakePairSet(std::move(kept));
+}
+
 PairSetPtr CollisionWorld::AllRobotLinkPairs() const {
   std::vector<std::pair<int, int>> pairs;
   for (int a = 0; a < num_bodies(); ++a) {

@@ -31,9 +31,9 @@ enum class BodyKind { kLink, kObject, kAttached };
 /// One collision body: a robot link with at least one collision shape, a scene object or an
 /// attached object.
 struct BodyInfo {
-  std::string name;      ///< the link's or the object's name
+  std::string name;  ///< the link's or the object's name
   BodyKind kind = BodyKind::kLink;
-  int link = -1;         ///< the link (kLink) or carrying link (kAttached); -1 for scene objects
+  int link = -1;  ///< the link (kLink) or carrying link (kAttached); -1 for scene objects
 };
 
 /// A precomputed list of body pairs to check. Opaque; obtained from CollisionWorld.
@@ -47,8 +47,7 @@ class CollisionWorld {
   /// pair list of every group of the robot.
   /// @throws InvalidArgument for bad margins, an attached object on an unknown link or an unknown
   ///         touch link (naming it), a mesh that cannot be read.
-  static std::shared_ptr<const CollisionWorld> Build(robot::RobotModelPtr robot,
-                                                     scene::ScenePtr scene,
+  static std::shared_ptr<const CollisionWorld> Build(robot::RobotModelPtr robot, scene::ScenePtr scene,
                                                      const CollisionParams& params = {});
   ~CollisionWorld();
   CollisionWorld(const CollisionWorld&) = delete;
@@ -91,6 +90,16 @@ class CollisionWorld {
   /// form of GroupPairs.
   /// @throws InvalidArgument for a link index out of range.
   PairSetPtr PairsForActiveLinks(const std::vector<int>& active_links) const;
+  /// The pairs of `pairs` in which neither body is one of `bodies` (body indices): e.g. the pairs of
+  /// the `arms` group without the bodies the right arm moves, which the left arm's joints alone
+  /// decide.
+  /// @throws InvalidArgument for a body index out of range.
+  PairSetPtr PairsWithout(const PairSet& pairs, const std::vector<int>& bodies) const;
+  /// The pairs of `pairs` with one body in `bodies_a` and the other in `bodies_b` (body indices):
+  /// e.g. the pairs of the `arms` group between the bodies of the left and of the right arm.
+  /// @throws InvalidArgument for a body index out of range.
+  PairSetPtr PairsBetween(const PairSet& pairs, const std::vector<int>& bodies_a,
+                          const std::vector<int>& bodies_b) const;
   /// Every robot link pair, disabled ones included, no scene: what synergos-collision-pairs samples.
   PairSetPtr AllRobotLinkPairs() const;
 

@@ -211,10 +211,17 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
       request.start_set.empty() ? ConfigurationSet::Single(model.GetGroupValues(group, request.start_state))
                                 : request.start_set;
   std::mt19937_64 query_rng(MixSeed(result.seed, kQueryStream) ^ (result.seed << 32));
+  // The list entries are evaluated on the pool, idle before the race (the same selection).
+  QueryWorkers workers;
+  workers.pool = &pool_;
+  workers.make_checker = [&] {
+    return std::make_unique<GroupChecker>(world_, request.group, request.start_state,
+                                          params.motion_resolution_rad, allowed);
+  };
   const QuerySelection selection = SelectQueries(start_set, request.goal, request.box.get(), params.query,
-                                                 params.instances, query_checker, query_rng, job);
+                                                 params.instances, query_checker, query_rng, job, &workers);
   result.query_seconds = Seconds(tq, Clock::now());
-  result.query_collision_checks = query_checker.collision_checks();
+  result.query_collision_checks = query_checker.collision_checks() + selection.worker_collision_checks;
   result.collision_checks = result.query_collision_checks;
   result.num_valid_queries = selection.num_valid;
   result.num_query_attempts = selection.num_attempts;

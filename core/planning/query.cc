@@ -1,12 +1,14 @@
 #include "core/planning/query.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <string>
 
 #include "core/common/angles.h"
 #include "core/common/check.h"
 #include "core/common/error.h"
+#include "core/planning/thread_pool.h"
 
 namespace synergos::planning {
 
@@ -39,6 +41,9 @@ Eigen::VectorXd AlignToBox(const Eigen::VectorXd& q, const synergy::SynergyBox& 
 
 namespace {
 
+// Fewest list entries worth a second thread (a checker is built per extra worker).
+constexpr std::size_t kMinParallelEntries = 16;
+
 struct Candidate {
   bool valid = false;
   Eigen::VectorXd q, q_box;
@@ -50,9 +55,18 @@ class CandidateEvaluator {
   CandidateEvaluator(const synergy::SynergyBox* box, const QueryParams& params, GroupChecker& checker)
       : box_(box), params_(params), checker_(checker) {}
 
-  Candidate Evaluate(const Eigen::VectorXd& q, const std::string& field) {
-    RequireSize(q.size(), checker_.size(), field);
+  static void Require(const Eigen::VectorXd& q, int size, const std::string& field) {
+    RequireSize(q.size(), size, field);
     RequireFinite(q, field);
+  }
+
+  Candidate Evaluate(const Eigen::VectorXd& q, const std::string& field) {
+    Require(q, checker_.size(), field);
+    return EvaluateChecked(q);
+  }
+
+  /// Evaluate for a `q` already through Require.
+  Candidate EvaluateChecked(const Eigen::VectorXd& q) {
     Candidate c;
     c.q = q;
     c.q_box = q;
@@ -97,6 +111,14 @@ class Side {
       if (c.valid) valid_.push_back(std::move(c));
     }
   }
+  /// As EvaluateList, with the list's candidates evaluated already (in list order).
+  void AdoptList(std::vector<Candidate>::iterator begin, std::vector<Candidate>::iterator end,
+                 int& attempts) {
+    for (auto it = begin; it != end; ++it) {
+      ++attempts;
+      if (it->valid) valid_.push_back(std::move(*it));
+    }
+  }
   const std::vector<Candidate>& valid() const { return valid_; }
 
   /// A valid candidate: a random valid list entry, or sampler draws until one is valid. False when
@@ -136,7 +158,8 @@ class Side {
 
 QuerySelection SelectQueries(const ConfigurationSet& start_set, const ConfigurationSet& goal_set,
                              const synergy::SynergyBox* box, const QueryParams& params, int n_c,
-                             GroupChecker& checker, std::mt19937_64& rng, const CancellationToken& stop) {
+                             GroupChecker& checker, std::mt19937_64& rng, const CancellationToken& stop,
+                             const QueryWorkers* workers) {
   if (params.num_sampled_queries < 1) {
     throw InvalidArgument("num_sampled_queries",
                           "expected N_c >= 1, got " + std::to_string(params.num_sampled_queries));
@@ -170,8 +193,47 @@ QuerySelection SelectQueries(const ConfigurationSet& start_set, const Configurat
     collected.push_back(std::move(q));
   };
 
-  if (start_set.finite()) starts.EvaluateList(sel.num_attempts);
-  if (goal_set.finite()) goals.EvaluateList(sel.num_attempts);
+  // The explicit lists: every entry evaluated, on the workers' threads when there are enough.
+  std::size_t list_entries = 0;
+  if (start_set.finite()) list_entries += start_set.configurations.size();
+  if (goal_set.finite()) list_entries += goal_set.configurations.size();
+  const std::size_t threads = workers == nullptr || workers->pool == nullptr || !workers->make_checker ||
+                                      workers->pool->IsWorkerThread() || list_entries < kMinParallelEntries
+                                  ? 1
+                                  : std::min(workers->pool->size(), list_entries / (kMinParallelEntries / 2));
+  if (threads < 2) {
+    if (start_set.finite()) starts.EvaluateList(sel.num_attempts);
+    if (goal_set.finite()) goals.EvaluateList(sel.num_attempts);
+  } else {
+    // Validated first, in list order, so that a bad entry is reported as on one thread.
+    std::vector<const Eigen::VectorXd*> entries;
+    entries.reserve(list_entries);
+    for (const auto* set : {&start_set, &goal_set}) {
+      if (!set->finite()) continue;
+      for (const Eigen::VectorXd& q : set->configurations) {
+        CandidateEvaluator::Require(q, checker.size(), set == &start_set ? "start_set" : "goal");
+        entries.push_back(&q);
+      }
+    }
+    std::vector<std::unique_ptr<GroupChecker>> extra;
+    for (std::size_t t = 1; t < threads; ++t) extra.push_back(workers->make_checker());
+    std::vector<Candidate> evaluated(entries.size());
+    std::atomic<std::size_t> next{0};
+    workers->pool->RunJob(threads, [&](std::size_t t) {
+      CandidateEvaluator e(box, params, t == 0 ? checker : *extra[t - 1]);
+      for (std::size_t k = next.fetch_add(1); k < entries.size(); k = next.fetch_add(1)) {
+        evaluated[k] = e.EvaluateChecked(*entries[k]);
+      }
+    });
+    for (const auto& c : extra) sel.worker_collision_checks += c->collision_checks();
+    auto it = evaluated.begin();
+    if (start_set.finite()) {
+      const auto end = it + static_cast<std::ptrdiff_t>(start_set.configurations.size());
+      starts.AdoptList(it, end, sel.num_attempts);
+      it = end;
+    }
+    if (goal_set.finite()) goals.AdoptList(it, evaluated.end(), sel.num_attempts);
+  }
   if (start_set.finite() && goal_set.finite()) {
     // Both finite: every valid pair, or N_c of them drawn without replacement.
     std::vector<std::pair<std::size_t, std::size_t>> pairs;

@@ -22,6 +22,8 @@
 
 namespace synergos::planning {
 
+class ThreadPool;
+
 /// A set of candidate group configurations: an explicit list or a sampler.
 struct ConfigurationSet {
   /// Explicit candidates, in the group's order.
@@ -60,20 +62,34 @@ struct Query {
 };
 
 struct QuerySelection {
-  std::vector<Query> queries;    ///< at most n_c, closest to B_k first
-  int num_valid = 0;             ///< valid queries collected (<= N_c)
-  int num_attempts = 0;          ///< candidate configurations drawn or visited
-  bool stopped = false;          ///< the token stopped the collection before N_c were found
-  bool start_set_empty = false;  ///< no valid start candidate
-  bool goal_set_empty = false;   ///< no valid goal candidate
+  std::vector<Query> queries;                ///< at most n_c, closest to B_k first
+  int num_valid = 0;                         ///< valid queries collected (<= N_c)
+  int num_attempts = 0;                      ///< candidate configurations drawn or visited
+  bool stopped = false;                      ///< the token stopped the collection before N_c were found
+  bool start_set_empty = false;              ///< no valid start candidate
+  bool goal_set_empty = false;               ///< no valid goal candidate
+  std::int64_t worker_collision_checks = 0;  ///< checks of the QueryWorkers' checkers
+};
+
+/// Helpers for evaluating the candidates of explicit lists in parallel: each list entry's
+/// conditions (a)-(b) depend on the entry alone, so `pool`'s workers evaluate them at once, each
+/// with its own checker from `make_checker` (one that agrees with the procedure's `checker`: same
+/// world, group, state, resolution and allowed contacts), and the selection is the same as on one
+/// thread. Sampled sets are drawn on the calling thread (their order is the generator's).
+struct QueryWorkers {
+  ThreadPool* pool = nullptr;
+  std::function<std::unique_ptr<GroupChecker>()> make_checker;
 };
 
 /// Runs the procedure with `checker` (the request's group and start state). `box` may be null.
-/// `n_c` >= 1. Sizes of list entries and sampler outputs must match the group.
+/// `n_c` >= 1. Sizes of list entries and sampler outputs must match the group. `workers` (may be
+/// null): evaluate list entries in parallel; the collision checks of its checkers are counted in
+/// QuerySelection::worker_collision_checks, not in `checker`.
 /// @throws InvalidArgument naming "start_set"/"goal" for a candidate of the wrong size or NaN.
 QuerySelection SelectQueries(const ConfigurationSet& start_set, const ConfigurationSet& goal_set,
                              const synergy::SynergyBox* box, const QueryParams& params, int n_c,
-                             GroupChecker& checker, std::mt19937_64& rng, const CancellationToken& stop);
+                             GroupChecker& checker, std::mt19937_64& rng, const CancellationToken& stop,
+                             const QueryWorkers* workers = nullptr);
 
 /// q with its continuous coordinates moved by whole turns to lie within π of the box mean, so that
 /// Project and Contains see the representative of the angle nearest the box.

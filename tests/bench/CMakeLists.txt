@@ -13,7 +13,9 @@ add_executable(synergos-bench
   bench_trajectory.cc
   bench_trajectory_stream.cc
   bench_thesis.cc
+  bench_task_queries.cc
   experiment_log.cc
+  reference_queries.cc
   task_world.cc
 )
 target_include_directories(synergos-bench PRIVATE ${PROJECT_SOURCE_DIR})
@@ -46,7 +48,7 @@ endif()
 
 # The thesis task queries (Table 4.2): task files, their worlds and the own-synergy plan (seconds).
 if(SYNERGOS_BUILD_TESTS)
-  synergos_test(NAME task_queries_test SOURCES task_queries_test.cc task_world.cc
+  synergos_test(NAME task_queries_test SOURCES task_queries_test.cc task_world.cc reference_queries.cc
     DEPS synergos::tasks synergos::synergy_storage synergos::server synergos::planning synergos::scene
          synergos::collision Threads::Threads)
   target_include_directories(task_queries_test PRIVATE ${PROJECT_SOURCE_DIR})

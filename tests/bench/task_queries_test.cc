@@ -1,14 +1,18 @@
 // Tests of the thesis task queries (Table 4.2, docs/experiments.md): the start and goal sets of the
 // Assembly, Pouring, Box and Bottle task files, drawn as in the experiments (N_c draws through the
 // closed-form IK, server/goals.h), give arm configurations that are collision-free in the task's
-// world (grasped objects attached, the table), the branch filter changes only the branch, and a
-// Table 4.2 plan with the task's own synergies (Pouring) solves deterministically.
+// world (grasped objects attached, the table), the branch filter changes only the branch, the fast
+// paths of the sampling and of the query procedure select exactly what their plain baselines
+// (reference_queries.h) select, and a Table 4.2 plan with the task's own synergies (Pouring) solves
+// deterministically.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <map>
+#include <memory>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -16,12 +20,14 @@
 #include "core/collision/collision_checker.h"
 #include "core/planning/group_checker.h"
 #include "core/planning/planner.h"
+#include "core/planning/query.h"
 #include "core/planning/thread_pool.h"
 #include "core/robot/kinematics.h"
 #include "core/robot/robot_model.h"
 #include "core/synergy/box.h"
 #include "core/synergy/storage.h"
 #include "server/goals.h"
+#include "tests/bench/reference_queries.h"
 #include "tests/bench/task_world.h"
 
 namespace synergos::bench {
@@ -105,6 +111,93 @@ TEST_P(TaskQueries, StartAndGoalSetsAreReachableAndCollisionFree) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Table42, TaskQueries, ::testing::Values("assembly", "pouring", "box", "bottle"));
+
+void ExpectSameVectors(const std::vector<Eigen::VectorXd>& a, const std::vector<Eigen::VectorXd>& b,
+                       const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << what << " " << i;  // bit for bit
+}
+
+void ExpectSameSets(const server::TaskSets& a, const server::TaskSets& b) {
+  ExpectSameVectors(a.start, b.start, "start");
+  ExpectSameVectors(a.goal, b.goal, "goal");
+  EXPECT_EQ(a.draws, b.draws);
+  EXPECT_EQ(a.unreachable_start, b.unreachable_start);
+  EXPECT_EQ(a.unreachable_goal, b.unreachable_goal);
+  EXPECT_EQ(a.first_reason, b.first_reason);
+}
+
+// The task-set sampling (IK branches ranked lazily, arms that collide on their own pruning the
+// combinations, the pairs between the arms alone for combinations of clean arms) and the query
+// procedure (list entries evaluated on a 2-thread pool) give, on fixed seeds, the same sets and the
+// same queries bit for bit as their plain baselines: every combination built and checked in full,
+// every candidate on one thread. The sets are not trivial: both have members and skipped draws
+// where the task has them, and the own box keeps queries.
+TEST_P(TaskQueries, FastSamplingAndQuerySelectionEqualThePlainOnes) {
+  const std::string task = GetParam();
+  const robot::RobotModelPtr model = Madar();
+  const robot::Group& arms = model->FindGroup("arms");
+  const Eigen::VectorXd home = model->HomeState();
+  const TaskWorld tw = BuildTaskWorld(model, kRobots, task);
+  const auto own = Box(task == "bottle" ? "assembly" : task);
+  const auto other = Box(task == "pouring" ? "box" : "pouring");
+  Eigen::VectorXd reference = home;
+  model->SetGroupValues(arms, own->mean(), reference);
+  planning::ThreadPool pool(2);
+  int rejected_draws = 0, selected = 0;
+  for (std::uint64_t seed : {4200u, 4201u, 4202u}) {
+    SCOPED_TRACE(task + " seed " + std::to_string(seed));
+    planning::GroupChecker checker(tw.world, "arms", home, 0.02);
+    const server::TaskSets plain = ReferenceSampleTaskSets(
+        model, arms, tw.task, home, 100, seed, &reference,
+        [&](const Eigen::VectorXd& full) { return checker.IsValid(model->GetGroupValues(arms, full)); });
+    const server::TaskSets fast = Sample(tw, *own, 100, seed);
+    ExpectSameSets(plain, fast);
+    rejected_draws += fast.unreachable_start + fast.unreachable_goal;
+    // The server's form: no filter, the nearest branch of each draw.
+    ExpectSameSets(ReferenceSampleTaskSets(model, arms, tw.task, home, 100, seed),
+                   server::SampleTaskSets(model, arms, tw.task, home, 100, seed));
+    if (fast.start.empty() || fast.goal.empty()) continue;
+    const auto starts = planning::ConfigurationSet::List(fast.start);
+    const auto goals = planning::ConfigurationSet::List(fast.goal);
+    planning::QueryWorkers workers;
+    workers.pool = &pool;
+    workers.make_checker = [&] {
+      return std::make_unique<planning::GroupChecker>(tw.world, "arms", home, 0.02);
+    };
+    const planning::CancellationToken never;
+    for (const synergy::SynergyBox* box :
+         {own.get(), other.get(), static_cast<const synergy::SynergyBox*>(nullptr)}) {
+      planning::QueryParams params;
+      planning::GroupChecker c1(tw.world, "arms", home, 0.02), c2(tw.world, "arms", home, 0.02);
+      std::mt19937_64 r1(seed), r2(seed);
+      const planning::QuerySelection a =
+          ReferenceSelectQueries(starts, goals, box, params, 10, c1, r1, never);
+      const planning::QuerySelection b =
+          planning::SelectQueries(starts, goals, box, params, 10, c2, r2, never, &workers);
+      EXPECT_EQ(c1.collision_checks(), c2.collision_checks() + b.worker_collision_checks);
+      EXPECT_EQ(a.num_valid, b.num_valid);
+      EXPECT_EQ(a.num_attempts, b.num_attempts);
+      EXPECT_EQ(a.start_set_empty, b.start_set_empty);
+      EXPECT_EQ(a.goal_set_empty, b.goal_set_empty);
+      ASSERT_EQ(a.queries.size(), b.queries.size());
+      for (std::size_t i = 0; i < a.queries.size(); ++i) {
+        EXPECT_EQ(a.queries[i].start, b.queries[i].start) << i;
+        EXPECT_EQ(a.queries[i].goal, b.queries[i].goal) << i;
+        EXPECT_EQ(a.queries[i].start_in_box, b.queries[i].start_in_box) << i;
+        EXPECT_EQ(a.queries[i].goal_in_box, b.queries[i].goal_in_box) << i;
+        EXPECT_EQ(a.queries[i].box_distance, b.queries[i].box_distance) << i;
+        EXPECT_EQ(a.queries[i].order, b.queries[i].order) << i;
+      }
+      EXPECT_EQ(r1(), r2());  // the same draws of the generator
+      if (box == own.get()) selected += static_cast<int>(b.queries.size());
+    }
+  }
+  if (task == "pouring") {
+    EXPECT_GT(rejected_draws, 0);  // draws whose every combination collides (the bottle in the glass)
+    EXPECT_GT(selected, 0);
+  }
+}
 
 // Without the collision filter each draw takes the nearest branch even when it collides (a UR5
 // wrist link in the table, the upper arm against the torso); the filter changes which branch is

@@ -1,8 +1,11 @@
 #include "tests/bench/task_world.h"
 
+#include <algorithm>
+#include <array>
 #include <memory>
 #include <set>
 
+#include "core/collision/collision_checker.h"
 #include "core/scene/scene.h"
 #include "core/tasks/random.h"
 #include "core/tasks/sampling.h"
@@ -27,15 +30,89 @@ std::vector<std::string> LinksCarriedBy(const robot::RobotModel& robot, const st
   return out;
 }
 
+namespace {
+
+// The arm solutions (joint values, exactly) whose pairs of `arms` without the other arm's bodies were
+// found collision-free: the last kSize of one arm.
+class CleanArmSolutions {
+ public:
+  void Add(const Eigen::VectorXd& q, const std::vector<Eigen::Index>& index) {
+    Eigen::Matrix<double, 6, 1>& slot = seen_[next_++ % kSize];
+    for (int j = 0; j < 6; ++j) slot[j] = q[index[static_cast<std::size_t>(j)]];
+    count_ = std::min(count_ + 1, kSize);
+  }
+  bool Contains(const Eigen::VectorXd& q, const std::vector<Eigen::Index>& index) const {
+    for (std::size_t s = 0; s < count_; ++s) {
+      bool same = true;
+      for (int j = 0; j < 6 && same; ++j) same = seen_[s][j] == q[index[static_cast<std::size_t>(j)]];
+      if (same) return true;
+    }
+    return false;
+  }
+
+ private:
+  static constexpr std::size_t kSize = 16;
+  std::array<Eigen::Matrix<double, 6, 1>, kSize> seen_;
+  std::size_t next_ = 0, count_ = 0;
+};
+
+}  // namespace
+
 server::TaskSets SampleTable42Sets(const robot::RobotModelPtr& model, const TaskWorld& world,
                                    const synergy::SynergyBox& box, int draws, std::uint64_t seed,
                                    planning::GroupChecker& checker) {
   const robot::Group& arms = model->FindGroup("arms");
   Eigen::VectorXd reference = model->HomeState();
   model->SetGroupValues(arms, box.mean(), reference);
+  // The pairs of `arms` fall into three parts: those without the right arm's bodies (the left arm's
+  // joints alone decide them), those without the left arm's, and those between the arms. A
+  // combination of the arms' IK solutions is valid (checker.IsValid) exactly when it is within the
+  // limits and no part has a colliding pair. So: a solution that collides on its own rejects every
+  // combination holding it (SampleTaskSets' accept_arm), and a combination of two solutions found
+  // clean on their own needs only the pairs between the arms checked.
+  const collision::CollisionWorld& w = *world.world;
+  const collision::PairSetPtr& pairs = w.GroupPairs("arms");
+  const std::vector<int> left_bodies = w.BodiesMovedBy("left_arm"),
+                         right_bodies = w.BodiesMovedBy("right_arm");
+  const collision::PairSetPtr left_alone = w.PairsWithout(*pairs, right_bodies);
+  const collision::PairSetPtr right_alone = w.PairsWithout(*pairs, left_bodies);
+  const collision::PairSetPtr between = w.PairsBetween(*pairs, left_bodies, right_bodies);
+  collision::CollisionChecker arm_checker(world.world);
+  // Each arm's coordinates in the group's order.
+  std::vector<Eigen::Index> index[2];
+  for (int side = 0; side < 2; ++side) {
+    for (int v : model->FindGroup(side == 0 ? "left_arm" : "right_arm").variables) {
+      index[side].push_back(static_cast<Eigen::Index>(
+          std::find(arms.variables.begin(), arms.variables.end(), v) - arms.variables.begin()));
+    }
+  }
+  CleanArmSolutions clean[2];
+  Eigen::VectorXd q;
+  auto within_limits = [&](const Eigen::VectorXd& g) {  // as GroupChecker::IsValid
+    for (Eigen::Index i = 0; i < g.size(); ++i) {
+      if (checker.continuous()[static_cast<std::size_t>(i)]) continue;
+      if (!(g[i] >= checker.lower()[i] - 1e-9 && g[i] <= checker.upper()[i] + 1e-9)) return false;
+    }
+    return true;
+  };
   return server::SampleTaskSets(
       model, arms, world.task, model->HomeState(), draws, seed, &reference,
-      [&](const Eigen::VectorXd& full) { return checker.IsValid(model->GetGroupValues(arms, full)); });
+      [&](const Eigen::VectorXd& full) {
+        q = model->GetGroupValues(arms, full);
+        if (clean[0].Contains(q, index[0]) && clean[1].Contains(q, index[1])) {
+          return within_limits(q) &&
+                 !arm_checker.InCollision(checker.FullState(q), *between, collision::Margin::kPlanning);
+        }
+        return checker.IsValid(q);
+      },
+      [&](const std::string& side, const Eigen::VectorXd& full) {
+        q = model->GetGroupValues(arms, full);
+        const int s = side == "left" ? 0 : 1;
+        const bool ok = !arm_checker.InCollision(checker.FullState(q), s == 0 ? *left_alone : *right_alone,
+                                                 collision::Margin::kPlanning);
+        if (ok) clean[s].Add(q, index[s]);
+        return ok;
+      });
 }
 
 TaskWorld BuildTaskWorld(const robot::RobotModelPtr& model, const std::string& robots,

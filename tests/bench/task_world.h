@@ -31,7 +31,9 @@ struct TaskWorld {
 /// The task sets of a Table 4.2 run (`server::SampleTaskSets`, `draws` = N_c, home state): per
 /// draw, of the arms' IK branch combinations the one nearest to the mean of `box` (the human-like
 /// branches of the mapped demonstrations, joint values the 2π copies nearest to it) that is
-/// collision-free in the task's world. `checker`: group "arms" in `world.world` at `home`.
+/// collision-free in the task's world. `checker`: group "arms" in `world.world` at `home`. The
+/// combinations holding an arm solution that collides on its own (with the body, the scene, itself)
+/// are skipped without a full check: the same sets as checking each (task_queries_test).
 server::TaskSets SampleTable42Sets(const robot::RobotModelPtr& model, const TaskWorld& world,
                                    const synergy::SynergyBox& box, int draws, std::uint64_t seed,
                                    planning::GroupChecker& checker);
