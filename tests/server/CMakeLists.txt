@@ -46,7 +46,9 @@ target_compile_definitions(execution_integration_test PRIVATE
   SYNERGOS_TEST_ROBOTS_DIR="${SYNERGOS_ROBOTS_DIR}")
 add_dependencies(execution_integration_test synergosd synergos-controller-sim synergos)
 add_test(NAME execution_integration_test COMMAND execution_integration_test)
-set_tests_properties(execution_integration_test PROPERTIES LABELS integration TIMEOUT 180)
+# Real-time supervision at 125 and 500 Hz with 250 ms reaction bounds: run alone, so that another
+# suite of the same ctest run does not take the cores its simulators and the server tick on.
+set_tests_properties(execution_integration_test PROPERTIES LABELS integration TIMEOUT 180 RUN_SERIAL TRUE)
 
 # The model registry over a models directory shared by replicas (no server process).
 synergos_test(NAME model_registry_test SOURCES model_registry_test.cc DEPS synergos::server)
