@@ -519,6 +519,7 @@ int main(int argc, char** argv) {
         j["failed"] = st.failed;
         j["failures"] = st.failures;
         j["relaxed"] = st.relaxed;
+        j["relaxed_collision"] = st.collision_relaxed;
         j["jumps"] = st.jumps;
         j["position_only"] = st.position_only;
         auto num = [](double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); };

@@ -79,6 +79,7 @@ MappedRecording MapOne(const collision::CollisionWorldPtr& world, const Source& 
   for (const std::string& note : result.notes) out.notes.push_back(note);
   out.failed = result.failed;
   out.relaxed = result.relaxed;
+  out.collision_relaxed = result.collision_relaxed;
   out.jumps = result.jumps;
   out.position_only = result.position_only;
   out.fixed_base = result.fixed_base;
@@ -314,6 +315,7 @@ LearnedModel LearnModel(const robot::RobotModel& robot, const std::vector<Mapped
     st.frames_total += static_cast<int>(rec.time.size());
     st.failed += rec.failed;
     st.relaxed += rec.relaxed;
+    st.collision_relaxed += rec.collision_relaxed;
     st.jumps += rec.jumps;
     st.position_only += rec.position_only;
     for (const auto& [reason, count] : rec.failures) st.failures[reason] += count;

@@ -70,6 +70,7 @@ struct MappedRecording {
   std::vector<double> orientation_error;  ///< largest flange orientation error, rad (NaN: none)
   int failed = 0;
   int relaxed = 0;
+  int collision_relaxed = 0;  ///< of them, relaxed to avoid a collision
   int jumps = 0;
   int position_only = 0;
   int issues_repaired = 0;
@@ -128,7 +129,7 @@ struct ModelStats {
   int recordings = 0;
   int frames_total = 0;  ///< kept frames of the recordings used
   int frames_used = 0;   ///< samples of the zero-order basis
-  int failed = 0, relaxed = 0, jumps = 0, position_only = 0;
+  int failed = 0, relaxed = 0, collision_relaxed = 0, jumps = 0, position_only = 0;
   std::map<std::string, int> failures;  ///< failed frames per reason
   int segments = 0;           ///< runs differentiated for velocities
   int velocity_samples = 0;

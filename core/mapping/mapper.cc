@@ -136,6 +136,29 @@ double NearestCopy(double v, double ref, double lo, double hi) {
 /// The continuous base yaw in [−π, π), unchanged (bit for bit) when already inside.
 double WrapYaw(double yaw) { return yaw >= -kPi && yaw < kPi ? yaw : WrapToPi(yaw); }
 
+// The collision relaxation (docs/mapping.md, "Collision-free"): the flange is moved from the
+// wrist target along the 26 directions of a cube's faces, edges and corners (world frame, fixed
+// order), at distances 1, 2, 4, ... cm up to 64 cm; the first distance with a collision-free
+// direction brackets the boundary, which bisection finds to 2 mm on every such direction.
+constexpr double kOffsetFirstM = 0.01;
+constexpr double kOffsetMaxM = 0.64;
+constexpr double kOffsetToleranceM = 0.002;
+
+const std::vector<Vector3d>& OffsetDirections() {
+  static const std::vector<Vector3d> directions = [] {
+    std::vector<Vector3d> d;
+    for (int x = -1; x <= 1; ++x) {
+      for (int y = -1; y <= 1; ++y) {
+        for (int z = -1; z <= 1; ++z) {
+          if (x != 0 || y != 0 || z != 0) d.push_back(Vector3d(x, y, z).normalized());
+        }
+      }
+    }
+    return d;
+  }();
+  return directions;
+}
+
 /// A rotation that tilts the flange z axis: about the axis (u, v, 0) of the reference frame.
 Matrix3d Tilt(const Matrix3d& reference, double u, double v) {
   const double angle = std::hypot(u, v);
@@ -156,6 +179,9 @@ struct Mapper::Impl {
   // proximal phalanges are built 0.7 mm apart.
   collision::PairSetPtr arm_pairs;
   std::array<collision::PairSetPtr, kSides> hand_pairs;
+  // The pairs one arm moves (GroupPairs("{side}_arm"): its links and hand against everything else),
+  // for the collision relaxation of one arm with the other held.
+  std::array<collision::PairSetPtr, kSides> side_pairs;
   std::array<std::unique_ptr<HandMapper>, kSides> hands;
   int base_x = -1, base_y = -1, base_yaw = -1;
   struct Arm {
@@ -181,6 +207,14 @@ struct Mapper::Impl {
     std::array<Vector6d, kSides> q;
     std::array<Matrix3d, kSides> flange_rotation;
     std::array<Eigen::VectorXd, kSides> hand;
+    // kMobile: where the next frame's base search starts (yaw unwrapped): the last frame's base,
+    // mapped or not, so that a run of failed frames does not leave the base behind the walker.
+    // Per arm: the flange offset of the last mapped frame when it was relaxed to avoid a
+    // collision (the warm start of the next relaxation).
+    std::array<bool, kSides> offset_valid{{false, false}};
+    std::array<Vector3d, kSides> offset{{Vector3d::Zero(), Vector3d::Zero()}};
+    bool has_base_start = false;
+    Vector3d base_start = Vector3d::Zero();
   } prev;
 
   // ---- per-frame working data ----
@@ -289,6 +323,7 @@ struct Mapper::Impl {
     arm_pairs = world->GroupPairs("arms");
     for (int i = 0; i < kSides; ++i) {
       hand_pairs[i] = world->GroupPairs(std::string(SideName(kBothSides[i])) + "_hand");
+      side_pairs[i] = world->GroupPairs(std::string(SideName(kBothSides[i])) + "_arm");
       hands[i]->SetCollisionCheck(checker.get(), hand_pairs[i]);
     }
   }
@@ -498,6 +533,107 @@ struct Mapper::Impl {
     return out;
   }
 
+  /// Eq 3.11 when every branch combination at the wrist targets collides: the collision-free
+  /// configuration of least E, then least A, for the arm `side` with the other arm held at q
+  /// (docs/mapping.md, "Collision-free"). The flange is moved from `centre` (the pose the arm
+  /// reaches: the target, or the relaxed target) by an offset, orientation kept, so E grows with
+  /// the offset only (E = ρ‖offset‖², ‖offset‖² when position-only). At each offset the arm's IK
+  /// branches are tried in order of cost; the pairs the arm moves are checked at the margin.
+  /// Search: the previous frame's offset direction (when it was relaxed too) and the 26 cube
+  /// directions at 1, 2, 4, ... cm up to kOffsetMaxM; bisection to kOffsetToleranceM on every
+  /// direction free at the first free distance; a pattern search on the directions around the
+  /// nearest. Only branches that do not jump (step <= jump_threshold_rad from the previous frame)
+  /// count, unless none is found that way. Sets q[side], `found` and `offset`; false (q
+  /// unchanged) when no offset up to kOffsetMaxM frees the arm.
+  bool AvoidCollision(int side, const Vector3d& b, const Target& target, const Isometry3d& centre,
+                      const std::array<Eigen::VectorXd, kSides>& hand, std::array<Vector6d, kSides>& q,
+                      Candidate& found, Vector3d& offset) {
+    const Isometry3d wab = WorldFromArmBase(side, b);
+    const Vector6d* previous = prev.has_arm[side] ? &prev.q[side] : nullptr;
+    std::array<Vector6d, kSides> trial = q;
+    std::vector<Candidate> branches;
+    bool allow_jump = false;
+    auto free_at = [&](const Vector3d& o, Candidate& c) {
+      Isometry3d t = centre;
+      t.translation() += o;
+      SolveArm(side, wab, t, target.human, previous, branches);
+      for (const Candidate& k : branches) {
+        if (k.jump && !allow_jump) continue;
+        trial[side] = k.q;
+        if (!checker->InCollision(StateOf(b, trial, hand), *side_pairs[side], params.margin)) {
+          c = k;
+          return true;
+        }
+      }
+      return false;
+    };
+    // The boundary along `dir` inside (l, h], h free (c its branch): bisection.
+    auto boundary = [&](const Vector3d& dir, double l, double h, Candidate& c) {
+      while (h - l > kOffsetToleranceM) {
+        const double m = 0.5 * (l + h);
+        Candidate cm;
+        if (free_at(m * dir, cm)) {
+          h = m;
+          c = cm;
+        } else {
+          l = m;
+        }
+      }
+      return h;
+    };
+    std::vector<Vector3d> directions;
+    if (prev.offset_valid[side]) directions.push_back(prev.offset[side].normalized());
+    for (const Vector3d& d : OffsetDirections()) directions.push_back(d);
+    for (int pass = 0; pass < 2; ++pass) {
+      allow_jump = pass == 1;
+      if (allow_jump && previous == nullptr) break;  // without a previous frame nothing jumps
+      std::vector<std::pair<int, Candidate>> feasible;
+      double lo = 0.0, hi = kOffsetFirstM;
+      for (; hi <= kOffsetMaxM * (1.0 + 1e-9); lo = hi, hi *= 2.0) {
+        for (int d = 0; d < static_cast<int>(directions.size()); ++d) {
+          Candidate c;
+          if (free_at(hi * directions[d], c)) feasible.emplace_back(d, c);
+        }
+        if (!feasible.empty()) break;
+      }
+      if (feasible.empty()) continue;
+      double best = std::numeric_limits<double>::infinity();
+      Vector3d dir = directions[0];
+      for (auto& [d, c] : feasible) {
+        const double h = boundary(directions[d], lo, hi, c);
+        if (h < best || (h == best && c.cost < found.cost)) {
+          best = h;
+          found = c;
+          dir = directions[d];
+        }
+      }
+      // Pattern search: tilt the direction by 0.2, 0.1, 0.05 rad towards ±u, ±v while it helps.
+      for (double angle = 0.2; angle > 0.04; angle *= 0.5) {
+        for (bool improved = true; improved;) {
+          improved = false;
+          const Vector3d u = dir.unitOrthogonal(), v = dir.cross(u);
+          for (const Vector3d& t : {u, Vector3d(-u), v, Vector3d(-v)}) {
+            const Vector3d nd = (dir + std::tan(angle) * t).normalized();
+            Candidate c;
+            if (!free_at(best * nd, c)) continue;
+            const double h = boundary(nd, 0.0, best, c);
+            if (h < best) {
+              best = h;
+              found = c;
+              dir = nd;
+              improved = true;
+              break;
+            }
+          }
+        }
+      }
+      q[side] = found.q;
+      offset = best * dir;
+      return true;
+    }
+    return false;
+  }
+
   // ---- one frame ----
   FrameMapping Map(const HumanFrame& raw) {
     const HumanFrame f = NormalisedHumanFrame(raw);
@@ -533,7 +669,7 @@ struct Mapper::Impl {
       targets[i] = MakeTarget(f, i, ref);
     }
     const bool mobile = params.base_mode == BaseMode::kMobile;
-    Vector3d base = mobile ? (prev.has ? prev.base : params.base_pose) : fixed_base;
+    Vector3d base = mobile ? (prev.has_base_start ? prev.base_start : params.base_pose) : fixed_base;
 
     // Variables: base (mobile), flange tilt (u, v) of each position-only arm.
     std::vector<double> x0, lb, ub, step;
@@ -638,8 +774,40 @@ struct Mapper::Impl {
       }
     }
     const int pick = chosen >= 0 ? chosen : 0;
-    q = {cands[0][combos[pick].first].q, cands[1][combos[pick].second].q};
+    std::array<Candidate, kSides> picked{{cands[0][combos[pick].first], cands[1][combos[pick].second]}};
+    q = {picked[0].q, picked[1].q};
     out.state = StateOf(base, q, hand);
+    // Every combination collides: relax the colliding tracked arms to the nearest collision-free
+    // configuration (Eq 3.11 over C_free: E > 0 is the least E there), one arm at a time with the
+    // other held; the frame fails only when that does not free the arms.
+    std::array<bool, kSides> avoided{{false, false}};
+    std::array<Vector3d, kSides> offsets{{Vector3d::Zero(), Vector3d::Zero()}};
+    std::string avoided_contacts;
+    if (chosen < 0 && params.allow_relaxation) {
+      std::array<Vector6d, kSides> qa = q;
+      std::array<Candidate, kSides> ca = picked;
+      bool freed = true;
+      for (int i = 0; i < kSides && freed; ++i) {
+        if (!checker->InCollision(StateOf(base, qa, hand), *side_pairs[i], params.margin)) continue;
+        if (!targets[i].valid || arm_out[i]->failure != FailureReason::kNone) {
+          freed = false;
+          break;
+        }
+        ArmPoints pts;
+        Isometry3d centre;
+        ComputeRobotArmPoints(WorldFromArmBase(i, base), qa[i], arms[i].ik.parameters, pts, centre);
+        avoided[i] = freed = AvoidCollision(i, base, targets[i], centre, hand, qa, ca[i], offsets[i]);
+      }
+      if (freed && !ArmsCollide(StateOf(base, qa, hand))) {
+        avoided_contacts = ContactNames(out.state);
+        chosen = 0;
+        picked = ca;
+        q = qa;
+        out.state = StateOf(base, q, hand);
+      } else {
+        avoided = {false, false};
+      }
+    }
     if (chosen < 0) {
       reasons += "every inverse-kinematics branch combination collides (best: " + ContactNames(out.state) + "); ";
       out.failure = FailureReason::kInCollision;
@@ -651,10 +819,12 @@ struct Mapper::Impl {
     }
 
     // Per-arm figures (Eq 3.9, 3.10) of the chosen configuration.
+    std::array<bool, kSides> reach_relaxed{{false, false}};
     for (int i = 0; i < kSides; ++i) {
       ArmMapping& a = *arm_out[i];
-      const Candidate& c = i == 0 ? cands[0][combos[pick].first] : cands[1][combos[pick].second];
-      a.q = c.q;
+      reach_relaxed[i] = a.relaxed;
+      a.q = picked[i].q;
+      if (avoided[i]) a.relaxed = a.collision_relaxed = true;
       if (prev.has_arm[i]) {
         a.max_joint_step = (a.q - prev.q[i]).cwiseAbs().maxCoeff();
         a.jump = a.max_joint_step > params.jump_threshold_rad;
@@ -695,7 +865,12 @@ struct Mapper::Impl {
         continue;
       }
       pv += a.position_only ? "position-only (rho = 1, flange tilt minimises A)" : "pose (rho = " + Num(params.rho) + ")";
-      if (a.relaxed) pv += ", relaxed target (out of reach, E = " + Num(a.tracking_error) + ")";
+      if (reach_relaxed[i]) pv += ", relaxed target (out of reach, E = " + Num(a.tracking_error) + ")";
+      if (a.collision_relaxed) {
+        pv += ", relaxed target (every configuration at the target collides: " + avoided_contacts +
+              "; nearest collision-free flange position " + Num(a.position_error_m) +
+              " m away, E = " + Num(a.tracking_error) + ")";
+      }
       if (a.jump) pv += ", jump " + Num(a.max_joint_step) + " rad";
     }
     if (out.base_jump) pv += "; base jump";
@@ -709,11 +884,17 @@ struct Mapper::Impl {
         if (!arm_out[i]->tracked) continue;
         prev.has_arm[i] = true;
         prev.q[i] = arm_out[i]->q;
+        prev.offset_valid[i] = avoided[i];
+        prev.offset[i] = offsets[i];
         ArmPoints pts;
         Isometry3d flange;
         ComputeRobotArmPoints(WorldFromArmBase(i, base), prev.q[i], arms[i].ik.parameters, pts, flange);
         prev.flange_rotation[i] = flange.linear();
       }
+    }
+    if (mobile) {
+      prev.has_base_start = true;
+      prev.base_start = base;
     }
     return out;
   }
@@ -843,6 +1024,7 @@ MappingResult Mapper::MapRecording(const std::vector<HumanFrame>& frames) {
     result.failed += r.ok ? 0 : 1;
     result.jumps += r.jump ? 1 : 0;
     result.relaxed += (r.left.relaxed || r.right.relaxed) ? 1 : 0;
+    result.collision_relaxed += (r.left.collision_relaxed || r.right.collision_relaxed) ? 1 : 0;
     result.position_only += (r.left.position_only || r.right.position_only) ? 1 : 0;
   }
   result.notes.push_back(std::string("base mode ") + ToString(m.params.base_mode) + ", base (" +
@@ -854,7 +1036,14 @@ MappingResult Mapper::MapRecording(const std::vector<HumanFrame>& frames) {
     result.notes.push_back(std::to_string(result.position_only) +
                            " frames without a wrist orientation: position-only (rho = 1), flange tilt minimising A");
   }
-  if (result.relaxed > 0) result.notes.push_back(std::to_string(result.relaxed) + " frames with a relaxed (out of reach) target");
+  if (result.relaxed > 0) {
+    result.notes.push_back(std::to_string(result.relaxed) +
+                           " frames with a relaxed target (out of reach, or in collision at the target)");
+  }
+  if (result.collision_relaxed > 0) {
+    result.notes.push_back(std::to_string(result.collision_relaxed) +
+                           " frames relaxed to avoid a collision (nearest collision-free flange position)");
+  }
   if (result.jumps > 0) result.notes.push_back(std::to_string(result.jumps) + " frames flagged as jumps");
   if (result.failed > 0) result.notes.push_back(std::to_string(result.failed) + " frames failed");
   return result;

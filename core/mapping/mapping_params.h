@@ -83,8 +83,11 @@ struct MappingParams {
   /// Largest base x/y travel between consecutive frames before `jump` is flagged, m, > 0.
   /// Default 0.2.
   double base_jump_threshold_m = 0.2;
-  /// An arm whose wrist target is out of reach is mapped to the configuration of least tracking
-  /// error (flag `relaxed`); false makes the frame fail with kUnreachable. Default true.
+  /// An arm whose wrist target cannot be tracked exactly is mapped to the configuration of least
+  /// tracking error, then least A (Eq 3.11; flag `relaxed`): a target out of reach, or one at
+  /// which every branch combination collides (the nearest collision-free flange position, flag
+  /// `collision_relaxed`). false makes such frames fail with kUnreachable / kInCollision.
+  /// Default true.
   bool allow_relaxation = true;
 
   /// The planning scene for the collision checks (nullptr = empty scene). Ignored when the Mapper
@@ -136,7 +139,12 @@ const char* ToString(FailureReason reason);
 struct ArmMapping {
   bool tracked = false;         ///< the human arm was valid in this frame
   bool position_only = false;   ///< no wrist orientation: ρ = 1, flange tilt chosen to minimise A
-  bool relaxed = false;         ///< the wrist target was out of reach: least-E configuration
+  /// E = 0 was impossible: the wrist target was out of reach, or every configuration at it
+  /// collides (collision_relaxed); the configuration of least E, then least A (Eq 3.11).
+  bool relaxed = false;
+  /// Relaxed because every inverse-kinematics branch at the target collides: the flange was moved
+  /// to the nearest collision-free position (docs/mapping.md, "Collision-free").
+  bool collision_relaxed = false;
   bool jump = false;            ///< max_joint_step > jump_threshold_rad
   double max_joint_step = 0.0;  ///< largest |Δq| against the previous mapped frame, rad
   ik::Vector6d q = ik::Vector6d::Zero();  ///< pan ... wrist_3, rad
@@ -187,7 +195,8 @@ struct MappingResult {
   Eigen::Vector3d fixed_base = Eigen::Vector3d::Zero();  ///< the base of the fixed modes
   int failed = 0;
   int jumps = 0;
-  int relaxed = 0;
+  int relaxed = 0;            ///< frames with at least one relaxed arm (either reason)
+  int collision_relaxed = 0;  ///< frames with at least one arm relaxed to avoid a collision
   int position_only = 0;  ///< frames with at least one arm mapped position-only
   std::vector<std::string> notes;  ///< provenance of the whole run
 };

@@ -1,6 +1,7 @@
 // synergos-bench mapping: frames mapped per second (thesis Section 3.1.4, Eq 3.9-3.11) for the arms
 // with a fixed base (wrist pose given, and position-only), with a mobile base, and for one Allegro
-// hand; single thread and all cores (one Mapper per thread, one shared CollisionWorld); ratios
+// hand, and for arms whose every configuration at the target collides (the collision
+// relaxation); single thread and all cores (one Mapper per thread, one shared CollisionWorld); ratios
 // against the fixed-base single-thread run measured in this process.
 // Usage: synergos-bench mapping [ROBOTS_DIR]   (default: $SYNERGOS_ROBOTS_DIR, else ./robots)
 
@@ -64,6 +65,39 @@ std::vector<HumanFrame> Recording(const robot::RobotModelPtr& model, int frames,
     out.push_back(f);
   }
   human_in_world = Eigen::Isometry3d::Identity();
+  return out;
+}
+
+// Arms hanging beside the thighs, as in the approach walks: from the `home` posture, both wrists
+// moved to 0.3 m above the floor, 0.25 m to the side (inside the round base), sliding forward by
+// 2 mm per frame. Every frame needs the collision relaxation (docs/mapping.md, "Collision-free").
+std::vector<HumanFrame> HangingRecording(const robot::RobotModelPtr& model, int frames) {
+  const robot::RobotModel& m = *model;
+  robot::Kinematics kin(model);
+  Eigen::VectorXd home = m.HomeState();
+  const auto& named = m.FindNamedState("home");
+  m.SetGroupValues(m.FindGroup(named.group), named.values, home);
+  const Eigen::Matrix3d flange_in_hand = MappingParams().flange_in_hand;
+  std::vector<HumanFrame> out;
+  for (int k = 0; k < frames; ++k) {
+    HumanFrame f;
+    f.time = 0.04 * k;
+    f.left_valid = f.right_valid = true;
+    for (int s = 0; s < 2; ++s) {
+      const std::string side = s == 0 ? "left" : "right";
+      const ik::Vector6d a = m.GetGroupValues(m.FindGroup(side + "_arm"), home);
+      mapping::ArmPoints p;
+      Eigen::Isometry3d flange;
+      mapping::ComputeRobotArmPoints(kin.LinkPose(home, m.FindLink(side + "_arm_base_link")), a,
+                                     ik::Ur5Parameters{}, p, flange);
+      mapping::HumanArmFrame& h = s == 0 ? f.left : f.right;
+      h.shoulder = p[mapping::kShoulderPoint];
+      h.elbow = p[mapping::kElbowPoint];
+      h.wrist = Eigen::Vector3d(flange.translation().x() + 0.002 * k, s == 0 ? 0.25 : -0.25, 0.3);
+      h.wrist_orientation = Eigen::Quaterniond(flange.linear() * flange_in_hand.transpose());
+    }
+    out.push_back(f);
+  }
   return out;
 }
 
@@ -135,6 +169,8 @@ int RunMappingBench(const std::vector<std::string>& args) {
   const double position_1 = FramesPerSecond(world, fixed, position, 1);
   const double mobile_1 = FramesPerSecond(world, mobile, pose, 1);
   const double mobile_n = FramesPerSecond(world, mobile, pose, cores);
+  const std::vector<HumanFrame> hanging = HangingRecording(model, 50);
+  const double hanging_1 = FramesPerSecond(world, fixed, hanging, 1);
   const double hand_1 = HandFramesPerSecond(model, 1, 400);
   const double hand_n = HandFramesPerSecond(model, cores, 400);
   Metric("threads_all_cores", cores);
@@ -143,10 +179,12 @@ int RunMappingBench(const std::vector<std::string>& args) {
   Metric("arms_fixed_base_position_only_fps_1_thread", position_1, "frames/s");
   Metric("arms_mobile_base_fps_1_thread", mobile_1, "frames/s");
   Metric("arms_mobile_base_fps_all_cores", mobile_n, "frames/s");
+  Metric("arms_fixed_base_hanging_collision_relaxed_fps_1_thread", hanging_1, "frames/s");
   Metric("hand_fps_1_thread", hand_1, "frames/s");
   Metric("hand_fps_all_cores", hand_n, "frames/s");
   Metric("mobile_over_fixed_time_ratio", fixed_1 / mobile_1);
   Metric("position_only_over_pose_time_ratio", fixed_1 / position_1);
+  Metric("collision_relaxed_over_pose_time_ratio", fixed_1 / hanging_1);
   Metric("fixed_all_cores_over_single_ratio", fixed_n / fixed_1);
   Metric("mobile_all_cores_over_single_ratio", mobile_n / mobile_1);
   return 0;

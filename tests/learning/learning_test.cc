@@ -248,7 +248,16 @@ TEST(Learning, SmallGeneratedSetHasFullProvenance) {
   EXPECT_LE(st.frames_used, st.frames_total);
   EXPECT_GE(st.k, 1);
   EXPECT_LE(st.k, 12);
-  EXPECT_LT(st.position_error_mean, 1e-3);  // generated targets with orientation: tracked exactly
+  // Generated targets with orientation are tracked exactly, except in the frames relaxed to avoid
+  // a collision (the rest posture puts the hands inside MADAR's round base), where the wrist moves
+  // to the nearest collision-free position.
+  EXPECT_GT(st.collision_relaxed, 0);
+  for (const learning::MappedRecording& rec : mapped) {
+    int off = 0;
+    for (std::size_t k = 0; k < rec.ok.size(); ++k) off += rec.ok[k] && rec.position_error[k] > 1e-6 ? 1 : 0;
+    EXPECT_LE(off, rec.relaxed) << rec.name;
+  }
+  EXPECT_LT(st.position_error_max, 0.3);
   EXPECT_FALSE(std::isnan(st.orientation_error_mean));
   EXPECT_GT(st.dissimilarity_mean, 0.0);
 
@@ -350,11 +359,17 @@ TEST(SharedData, TwoAssemblyTrialsLearnPositionOnly) {
   const learning::ModelStats& st = lm.stats;
   std::printf("2 assembly trials: %d of %d frames used, %d position-only, A mean %.4f max %.4f m^2, k %d\n",
               st.frames_used, st.frames_total, st.position_only, st.dissimilarity_mean, st.dissimilarity_max, st.k);
-  // Frames fail where MADAR's wrists would hit its body (hands resting low) or jumps are tracked.
+  // Frames are relaxed where MADAR's wrists would hit its body (hands resting low); tracked jumps.
   EXPECT_GT(st.frames_used, st.frames_total / 3);
   EXPECT_EQ(st.position_only, st.frames_total);  // no frame has a wrist orientation
   EXPECT_TRUE(std::isnan(st.orientation_error_mean));
-  EXPECT_LT(st.position_error_mean, 0.01);
+  // Exact tracking except in the relaxed frames (hands resting low: inside MADAR's round base).
+  for (const learning::MappedRecording& rec : mapped) {
+    int off = 0;
+    for (std::size_t k = 0; k < rec.ok.size(); ++k) off += rec.ok[k] && rec.position_error[k] > 1e-6 ? 1 : 0;
+    EXPECT_LE(off, rec.relaxed) << rec.name;
+  }
+  EXPECT_LT(st.position_error_mean, 0.05);
   const synergy::ModelProvenance& pv = lm.model.provenance;
   ASSERT_EQ(pv.recordings.size(), 2u);
   EXPECT_EQ(pv.recordings[0].name, "human_assembly/Task1/Human1/trial1.txt");

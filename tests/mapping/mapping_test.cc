@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -343,7 +344,7 @@ TEST(ArmMapping, AnUnreachableTargetRelaxesOrFailsWithTheReason) {
   }
 }
 
-TEST(ArmMapping, ATargetInsideAnObstacleFailsInCollision) {
+TEST(ArmMapping, ATargetInsideAnObstacleIsRelaxedOutOfItOrFailsInCollision) {
   const auto states = Motion(1, Vector3d::Zero());
   const Generated g = Humanise(states);
   const Vector3d flange = g.human_in_world * g.frames[0].left.wrist;
@@ -353,12 +354,160 @@ TEST(ArmMapping, ATargetInsideAnObstacleFailsInCollision) {
   ball->shapes.push_back(scene::ObjectShape{scene::Geometry::Sphere(0.08), Isometry3d::Identity()});
   MappingParams p = ExactParams(g);
   p.scene = scene::Scene::Empty()->Apply({scene::SceneChange::Add(ball)});
+  {
+    MappingParams strict = p;
+    strict.allow_relaxation = false;
+    Mapper mapper(Madar(), strict);
+    const FrameMapping r = mapper.MapFrame(g.frames[0]);
+    EXPECT_FALSE(r.ok);
+    EXPECT_EQ(r.failure, FailureReason::kInCollision);
+    EXPECT_NE(r.message.find("collides"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("ball"), std::string::npos) << r.message;
+  }
+  // Eq 3.11 over C_free: the nearest collision-free configuration. The flange (with the hand
+  // around it) leaves the 8 cm ball, so it ends more than 8 cm from the target, orientation kept.
   Mapper mapper(Madar(), p);
   const FrameMapping r = mapper.MapFrame(g.frames[0]);
-  EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.failure, FailureReason::kInCollision);
-  EXPECT_NE(r.message.find("collides"), std::string::npos) << r.message;
-  EXPECT_NE(r.message.find("ball"), std::string::npos) << r.message;
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_TRUE(r.left.relaxed);
+  EXPECT_TRUE(r.left.collision_relaxed);
+  EXPECT_FALSE(r.right.relaxed);
+  EXPECT_GT(r.left.position_error_m, 0.08);
+  EXPECT_LT(r.left.position_error_m, 0.4);
+  EXPECT_LT(r.left.orientation_error_rad, 1e-9);
+  EXPECT_NEAR(r.left.tracking_error, p.rho * r.left.position_error_m * r.left.position_error_m, 1e-12);
+  EXPECT_NE(r.provenance.find("every configuration at the target collides"), std::string::npos)
+      << r.provenance;
+  EXPECT_NE(r.provenance.find("ball"), std::string::npos) << r.provenance;
+  collision::CollisionChecker checker(mapper.world());
+  ExpectValid(r, checker);
+}
+
+// The human arms hanging beside the thighs: scaled onto MADAR, the wrists land inside the round
+// base (`body_link`, r 0.36 m, up to 0.45 m high) on every inverse-kinematics branch.
+Generated HangingArms(int frames) {
+  const auto& m = *Madar();
+  VectorXd home = m.HomeState();
+  const auto& named = m.FindNamedState("home");
+  m.SetGroupValues(m.FindGroup(named.group), named.values, home);
+  Generated g = Humanise(std::vector<VectorXd>(frames, home));
+  const Isometry3d to_human = g.human_in_world.inverse();
+  for (int k = 0; k < frames; ++k) {
+    for (int s = 0; s < 2; ++s) {
+      HumanArmFrame& a = s == 0 ? g.frames[k].left : g.frames[k].right;
+      // The wrist at 0.3 m above the floor, 0.25 m to the side of the base centre.
+      const Vector3d w = g.human_in_world * a.wrist;
+      a.wrist = to_human * Vector3d(w.x() + 0.002 * k, (s == 0 ? 1.0 : -1.0) * 0.25, 0.3);
+    }
+  }
+  return g;
+}
+
+TEST(ArmMapping, HangingArmsInsideTheBaseMapToTheNearestCollisionFreeConfiguration) {
+  const Generated g = HangingArms(6);
+  MappingParams p = ExactParams(g);
+  std::array<double, 2> exact_a{};
+  {
+    MappingParams strict = p;
+    strict.allow_relaxation = false;
+    Mapper mapper(Madar(), strict);
+    const FrameMapping r = mapper.MapFrame(g.frames[0]);
+    EXPECT_FALSE(r.ok);
+    EXPECT_EQ(r.failure, FailureReason::kInCollision);
+    EXPECT_NE(r.message.find("body_link"), std::string::npos) << r.message;
+    exact_a = {r.left.dissimilarity, r.right.dissimilarity};  // A of the colliding exact tracking
+  }
+  Mapper mapper(Madar(), p);
+  collision::CollisionChecker checker(mapper.world());
+  const MappingResult result = mapper.MapRecording(g.frames);
+  EXPECT_EQ(result.failed, 0);
+  EXPECT_EQ(result.collision_relaxed, 6);
+  EXPECT_EQ(result.jumps, 0);
+  for (const FrameMapping& r : result.frames) {
+    ASSERT_TRUE(r.ok) << r.message;
+    ExpectValid(r, checker);
+    for (Side s : kSides) {
+      const ArmMapping& a = r.arm(s);
+      EXPECT_TRUE(a.collision_relaxed);
+      // Bounded: out of the base by the hand's size, never far (the thesis's "minimum E").
+      EXPECT_GT(a.position_error_m, 0.05);
+      EXPECT_LT(a.position_error_m, 0.3);
+      EXPECT_LT(a.orientation_error_rad, 1e-9);
+      EXPECT_NEAR(a.tracking_error, p.rho * a.position_error_m * a.position_error_m, 1e-12);
+      // The moved arm is a little less human-like than the colliding exact one.
+      EXPECT_LT(a.dissimilarity, exact_a[s == Side::kLeft ? 0 : 1] + 0.2);
+    }
+  }
+  // Nearest: 1 cm closer to the target on the same line collides (to the search's 2 mm).
+  const FrameMapping& r = result.frames[0];
+  robot::Kinematics kin(Madar());
+  const Vector3d reached = kin.LinkPose(r.state, Madar()->FindLink("left_flange")).translation();
+  const Vector3d target = r.left.flange_target.translation();
+  const double d = (reached - target).norm();
+  MappingParams closer_p = p;
+  HumanFrame closer = g.frames[0];
+  closer.left.wrist = g.human_in_world.inverse() * (target + (reached - target) * (d - 0.01) / d);
+  closer_p.allow_relaxation = false;
+  Mapper strict(Madar(), closer_p);
+  EXPECT_FALSE(strict.MapFrame(closer).ok);
+  std::printf(
+      "hanging arms: wrist moved %.3f m (left), %.3f m (right); E %.4f; A %.4f m^2 (colliding exact %.4f)\n",
+      r.left.position_error_m, r.right.position_error_m, r.left.tracking_error + r.right.tracking_error,
+      r.left.dissimilarity + r.right.dissimilarity, exact_a[0] + exact_a[1]);
+}
+
+// The relaxation runs only for frames that would fail without it: a recording that maps maps
+// bit for bit the same with it, fixed and mobile base.
+TEST(ArmMapping, FramesThatMapWithoutTheCollisionRelaxationAreUnchanged) {
+  for (const bool mobile : {false, true}) {
+    const Generated g = Humanise(Motion(20, Vector3d(0.1, 0.05, 0.2), Vector3d(0.1, -0.05, 0.15)));
+    MappingParams p = ExactParams(g);
+    p.base_pose = Vector3d(0.1, 0.05, 0.2);
+    if (mobile) p.base_mode = BaseMode::kMobile;
+    MappingParams strict = p;
+    strict.allow_relaxation = false;
+    Mapper a(Madar(), p), b(Madar(), strict);
+    const MappingResult ra = a.MapRecording(g.frames), rb = b.MapRecording(g.frames);
+    ASSERT_EQ(ra.failed, 0);
+    ASSERT_EQ(rb.failed, 0);
+    for (std::size_t k = 0; k < ra.frames.size(); ++k) {
+      EXPECT_EQ(ra.frames[k].state, rb.frames[k].state) << k;
+      EXPECT_EQ(ra.frames[k].left.dissimilarity, rb.frames[k].left.dissimilarity) << k;
+    }
+  }
+}
+
+// kMobile: the base keeps tracking through failed frames, so the frame after a run of failures
+// is tracked exactly instead of left behind (bounded to base_step_m per frame).
+TEST(ArmMapping, TheMobileBaseKeepsTrackingThroughFailedFrames) {
+  const Vector3d base0(0.1, 0.05, 0.0), velocity(2.0, 0.0, 0.0);  // 8 cm per frame
+  const auto states = Motion(16, base0, velocity);
+  Generated g = Humanise(states);
+  const Generated hanging = HangingArms(1);
+  const Isometry3d to_human = g.human_in_world.inverse();
+  for (int k = 4; k < 12; ++k) {  // 8 frames with both wrists inside the base, 0.64 m of travel
+    for (int s = 0; s < 2; ++s) {
+      HumanArmFrame& a = s == 0 ? g.frames[k].left : g.frames[k].right;
+      const HumanArmFrame& h = s == 0 ? hanging.frames[0].left : hanging.frames[0].right;
+      const Vector3d shift = base0 + velocity * (0.04 * k);
+      const Vector3d w = hanging.human_in_world * h.wrist;
+      a.wrist =
+          to_human * (Eigen::AngleAxisd(shift[2], Vector3d::UnitZ()) * w + Vector3d(shift[0], shift[1], 0.0));
+    }
+  }
+  MappingParams p = ExactParams(g);
+  p.base_mode = BaseMode::kMobile;
+  p.base_pose = base0;
+  p.allow_relaxation = false;
+  Mapper mapper(Madar(), p);
+  const MappingResult r = mapper.MapRecording(g.frames);
+  for (int k = 4; k < 12; ++k) EXPECT_FALSE(r.frames[k].ok) << k;
+  for (int k = 12; k < 16; ++k) {
+    ASSERT_TRUE(r.frames[k].ok) << k << ": " << r.frames[k].message;
+    const Vector3d truth = base0 + velocity * (0.04 * k);
+    EXPECT_LT((r.frames[k].base.head<2>() - truth.head<2>()).norm(), 0.05) << k;
+    for (Side s : kSides) EXPECT_LT(r.frames[k].arm(s).position_error_m, 1e-6) << k;
+  }
 }
 
 TEST(ArmMapping, UntrackedArmsHoldTheirConfiguration) {
