@@ -90,6 +90,7 @@ MappedRecording MapOne(const collision::CollisionWorldPtr& world, const Source& 
   out.states.resize(static_cast<Eigen::Index>(n), nv);
   out.ok.assign(n, 0);
   out.jump.assign(n, 0);
+  out.frame_collision_relaxed.assign(n, 0);
   for (int s = 0; s < 2; ++s) {
     out.tracked[s].assign(n, 0);
     out.hand_mapped[s].assign(n, 0);
@@ -108,6 +109,7 @@ MappedRecording MapOne(const collision::CollisionWorldPtr& world, const Source& 
       if (out.first_failure.empty()) out.first_failure = "t = " + Num(f.time) + " s: " + f.message;
     }
     out.jump[k] = f.jump;
+    out.frame_collision_relaxed[k] = f.left.collision_relaxed || f.right.collision_relaxed;
     for (int s = 0; s < 2; ++s) {
       const mapping::ArmMapping& arm = f.arm(static_cast<mapping::Side>(s));
       out.tracked[s][k] = arm.tracked;
@@ -282,11 +284,17 @@ LearnedModel LearnModel(const robot::RobotModel& robot, const std::vector<Mapped
   st.tracking_error_max = st.dissimilarity_max = st.position_error_max = 0;
   st.orientation_error_max = std::numeric_limits<double>::quiet_NaN();
   double t_sum = 0, l_sum = 0;
+  int collision_relaxed_left_out = 0;
   for (const MappedRecording& rec : mapped) {
     if (!spec.labels.empty() && std::find(spec.labels.begin(), spec.labels.end(), rec.label) == spec.labels.end()) continue;
     std::vector<int> rows;
     for (std::size_t k = 0; k < rec.time.size(); ++k) {
-      bool use = rec.ok[k];
+      bool use = rec.ok[k] != 0;
+      const bool relaxed = k < rec.frame_collision_relaxed.size() && rec.frame_collision_relaxed[k];
+      if (use && relaxed && !spec.use_collision_relaxed) {
+        use = false;
+        ++collision_relaxed_left_out;
+      }
       for (int s = 0; s < 2 && use; ++s) {
         if (g.needs_arm[s] && !rec.tracked[s][k]) use = false;
         if ((g.needs_hand[s] || pg.needs_hand[s]) && !rec.hand_mapped[s][k]) use = false;
@@ -461,6 +469,11 @@ LearnedModel LearnModel(const robot::RobotModel& robot, const std::vector<Mapped
     pv.mapping_parameters[key] = text;
   }
   pv.mapping_parameters["origin"] = spec.origin;
+  if (collision_relaxed_left_out > 0) {
+    pv.mapping_parameters["collision_relaxed_frames"] =
+        std::to_string(collision_relaxed_left_out) +
+        " frames relaxed to avoid a collision: mapped, not used as samples";
+  }
   synergy::ValidateModel(model, "model '" + spec.name + "'");
   return learned;
 }

@@ -62,6 +62,8 @@ struct MappedRecording {
   Eigen::MatrixXd states;          ///< kept frames x robot variables (whole_body order)
   std::vector<char> ok;            ///< mapped (not failed)
   std::vector<char> jump;          ///< flagged jump against the previous mapped frame
+  /// An arm was relaxed to avoid a collision; may be empty (none: e.g. configurations given as such).
+  std::vector<char> frame_collision_relaxed;
   std::vector<char> tracked[2];    ///< arm tracked (index mapping::Side)
   std::vector<char> hand_mapped[2];
   std::vector<double> tracking_error;   ///< E_l + E_r (Eq 3.9) of the frame
@@ -117,6 +119,12 @@ struct ModelSpec {
   std::string phase_group;
   /// Only recordings with one of these labels (empty: all).
   std::vector<std::string> labels;
+  /// Use the frames in which an arm was relaxed to avoid a collision (docs/mapping.md, "In
+  /// collision at the target") as samples. Default false: they are mapped (they keep the warm
+  /// start and the mobile base tracking, and their E/A are reported) but are not samples, because
+  /// their posture is MADAR's way around its own body, not the demonstrated one. When any are
+  /// left out, the provenance says how many ("collision_relaxed_frames").
+  bool use_collision_relaxed = false;
   /// Shortest run of consecutive usable frames differentiated for velocities, > order.
   int min_segment_frames = 5;
   /// Stored in the provenance beside the mapping parameters ("note.01", ...).

@@ -258,6 +258,15 @@ TEST(Learning, SmallGeneratedSetHasFullProvenance) {
     EXPECT_LE(off, rec.relaxed) << rec.name;
   }
   EXPECT_LT(st.position_error_max, 0.3);
+  // The relaxed frames are mapped but, by default, not samples; the provenance counts them.
+  ASSERT_TRUE(pv.mapping_parameters.count("collision_relaxed_frames"));
+  learning::ModelSpec with_relaxed = SmallModelSpec(map);
+  with_relaxed.use_collision_relaxed = true;
+  const learning::LearnedModel all = learning::LearnModel(*Madar(), mapped, with_relaxed);
+  const int left_out = std::stoi(pv.mapping_parameters.at("collision_relaxed_frames"));
+  EXPECT_GT(left_out, 0);
+  EXPECT_EQ(all.stats.frames_used, st.frames_used + left_out);
+  EXPECT_FALSE(all.model.provenance.mapping_parameters.count("collision_relaxed_frames"));
   EXPECT_FALSE(std::isnan(st.orientation_error_mean));
   EXPECT_GT(st.dissimilarity_mean, 0.0);
 
