@@ -452,8 +452,9 @@ class TaskParser {
 
   void ParseDemonstration(const Json& j, Task& task) {
     const std::string where = "demonstration";
-    CheckKeys(j, {"style", "begin", "phases", "targets", "duration_s", "walk_speed_mps", "reach_start_fraction",
-                  "reach_duration_s"},
+    CheckKeys(j,
+              {"style", "begin", "elbow_swivel_rad", "phases", "targets", "duration_s", "walk_speed_mps",
+               "reach_start_fraction", "reach_duration_s"},
               where);
     DemonstrationSpec& d = task.demonstration;
     d.style = String(j, "style", where, true);
@@ -466,6 +467,16 @@ class TaskParser {
         Fail(Join(where, "begin"), "expected \"rest\" or \"start\", got \"" + d.begin + "\"");
       }
       if (d.style != "bimanual") Fail(Join(where, "begin"), "only a bimanual demonstration has a begin");
+    }
+    if (j.contains("elbow_swivel_rad")) {
+      d.elbow_swivel_rad = Number(j["elbow_swivel_rad"], Join(where, "elbow_swivel_rad"));
+      if (!(d.elbow_swivel_rad >= 0.0 && d.elbow_swivel_rad <= M_PI / 2)) {
+        Fail(Join(where, "elbow_swivel_rad"),
+             "expected an angle in [0, pi/2] rad, got " + std::to_string(d.elbow_swivel_rad));
+      }
+      if (d.style != "bimanual") {
+        Fail(Join(where, "elbow_swivel_rad"), "only a bimanual demonstration has an elbow swivel");
+      }
     }
     if (j.contains("phases")) {
       const Json& ps = j["phases"];
@@ -671,6 +682,20 @@ Task TaskParser::Parse(const std::string& text) {
     ParseRecordings(doc["recordings"], task);
     for (const char* k : {"start", "goal"}) {
       if (doc.contains(k)) Fail(k, "expected no constraint sets in a from_recordings task (the recordings give them)");
+    }
+    // The recordings give the sets: a hand that some query has is a pose target of both sets
+    // (its pose is the recorded flange, drawn by SampleTaskPoses), so that consumers asking which
+    // hands a set moves (the N_c query sampling) see it.
+    for (const RecordedQuery& q : task.recordings.queries) {
+      for (ConstraintSet* set : {&task.start, &task.goal}) {
+        const RecordedPoses& r = set == &task.start ? q.start : q.goal;
+        if (r.has_left) set->left.kind = HandRequirement::Kind::kPose;
+        if (r.has_right) set->right.kind = HandRequirement::Kind::kPose;
+      }
+    }
+    if (!task.recordings.queries.empty()) {
+      task.start.description = "the recordings' first collision-free mapped frames, spread";
+      task.goal.description = "the recordings' last collision-free mapped frames, spread";
     }
   } else {
     if (doc.contains("recordings")) Fail("recordings", "expected only in a task of kind from_recordings");

@@ -244,12 +244,32 @@ TEST(Sampling, BookshelfPicksAmongEightGrasps) {
   EXPECT_EQ(families.size(), 4u);
 }
 
-TEST(FromRecordings, LoadsAndRefusesToSampleUntilFilled) {
+TEST(FromRecordings, RefusesToSampleUntilFilled) {
+  const std::string text = R"({
+    "format": "synergos-task", "format_version": 1, "name": "rec", "kind": "from_recordings",
+    "scene": "../scenes/table.json",
+    "recordings": {"sources": ["a.csv"], "spread": {"position_m": 0.02, "orientation_rad": 0.1}}})";
+  const Task t = ParseTask(text, "rec.json", kTasks);
+  EXPECT_EQ(t.start.left.kind, HandRequirement::Kind::kNone);
+  TaskRng rng(1);
+  EXPECT_THROW(SampleTaskPoses(t, rng), FailedPrecondition);
+}
+
+// The shipped task of the real LEGO recordings has its queries (synergos-recorded-task wrote them
+// from the shared data): both hands of both sets are pose targets, one query per recording that
+// has both arms.
+TEST(FromRecordings, ShippedLegoTaskIsFilled) {
   const Task t = Load("lego_assembly_recorded");
   EXPECT_EQ(t.kind, "from_recordings");
   EXPECT_EQ(t.recordings.sources.size(), 20u);
+  EXPECT_GE(t.recordings.queries.size(), 10u);
+  for (const ConstraintSet* set : {&t.start, &t.goal}) {
+    EXPECT_EQ(set->left.kind, HandRequirement::Kind::kPose);
+    EXPECT_EQ(set->right.kind, HandRequirement::Kind::kPose);
+  }
   TaskRng rng(1);
-  EXPECT_THROW(SampleTaskPoses(t, rng), FailedPrecondition);
+  const TaskPoses p = SampleTaskPoses(t, rng);
+  EXPECT_TRUE(p.start.left.present && p.start.right.present && p.goal.left.present && p.goal.right.present);
 }
 
 TEST(FromRecordings, SamplesAFilledQueryWithinTheSpread) {
@@ -344,6 +364,13 @@ TEST(Malformed, ErrorsNameFileAndField) {
       {R"({"format": "synergos-task", "format_version": 1, "name": "t", "scene": "../scenes/table.json",
            "start": {}, "goal": {}, "demonstration": {"style": "dance"}})",
        "bad.json: demonstration.style"},
+      {R"({"format": "synergos-task", "format_version": 1, "name": "t", "scene": "../scenes/table.json",
+           "start": {}, "goal": {}, "demonstration": {"style": "bimanual", "elbow_swivel_rad": 2.0,
+           "phases": [{"name": "p", "to": "goal", "duration_s": [1, 2]}]}})",
+       "bad.json: demonstration.elbow_swivel_rad: expected an angle in [0, pi/2] rad"},
+      {R"({"format": "synergos-task", "format_version": 1, "name": "t", "scene": "../scenes/table.json",
+           "start": {}, "goal": {}, "demonstration": {"style": "free_movement", "elbow_swivel_rad": 0.5}})",
+       "bad.json: demonstration.elbow_swivel_rad: only a bimanual demonstration"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.text);
