@@ -296,6 +296,9 @@ int main(int argc, char** argv) {
       set.name = "approach";
       set.source_summary = "generated: approach.json, 216 start conditions x 1 subject (P50M), 100 Hz";
       set.map.params.base_mode = mapping::BaseMode::kMobile;
+      // The walking frames' hanging arms collide with MADAR's base on every branch: relaxed, so
+      // that the mapped motion (and the base) stays continuous; they are not samples.
+      set.map.params.relax_collisions = true;
       set.map.adapter.stride = 2;
       set.map.human_in_world_from_recording = true;
       set.map.calibrate_at_final_pose = true;

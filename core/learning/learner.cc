@@ -231,6 +231,7 @@ std::map<std::string, std::string> MappingParametersText(const MapSpec& spec) {
   m["jump_threshold_rad"] = Num(p.jump_threshold_rad);
   m["base_jump_threshold_m"] = Num(p.base_jump_threshold_m);
   m["allow_relaxation"] = p.allow_relaxation ? "true" : "false";
+  if (p.relax_collisions) m["relax_collisions"] = "true";  // absent = false (the models learned before it)
   m["scene"] = p.scene ? p.scene->name() : std::string("empty");
   m["margin"] = p.margin == collision::Margin::kPlanning ? "planning" : p.margin == collision::Margin::kValidation ? "validation" : "none";
   m["seed_state"] = p.seed_state;

@@ -783,7 +783,7 @@ struct Mapper::Impl {
     std::array<bool, kSides> avoided{{false, false}};
     std::array<Vector3d, kSides> offsets{{Vector3d::Zero(), Vector3d::Zero()}};
     std::string avoided_contacts;
-    if (chosen < 0 && params.allow_relaxation) {
+    if (chosen < 0 && params.allow_relaxation && params.relax_collisions) {
       std::array<Vector6d, kSides> qa = q;
       std::array<Candidate, kSides> ca = picked;
       bool freed = true;

@@ -84,11 +84,17 @@ struct MappingParams {
   /// Default 0.2.
   double base_jump_threshold_m = 0.2;
   /// An arm whose wrist target cannot be tracked exactly is mapped to the configuration of least
-  /// tracking error, then least A (Eq 3.11; flag `relaxed`): a target out of reach, or one at
-  /// which every branch combination collides (the nearest collision-free flange position, flag
-  /// `collision_relaxed`). false makes such frames fail with kUnreachable / kInCollision.
-  /// Default true.
+  /// tracking error, then least A (Eq 3.11; flag `relaxed`): a target out of reach, or, with
+  /// `relax_collisions`, one at which every branch combination collides (the nearest
+  /// collision-free flange position, flag `collision_relaxed`). false makes such frames fail with
+  /// kUnreachable / kInCollision. Default true.
   bool allow_relaxation = true;
+  /// With `allow_relaxation`: relax frames at which every branch combination collides instead of
+  /// failing them (kInCollision). Default false: such a frame is not the human's posture, and a
+  /// task model leaves it out anyway (learning::ModelSpec::use_collision_relaxed); the mapping of
+  /// the approach set turns it on so that its mapped motion stays continuous through the walking
+  /// frames (docs/mapping.md, "Collision-free").
+  bool relax_collisions = false;
 
   /// The planning scene for the collision checks (nullptr = empty scene). Ignored when the Mapper
   /// is built from a CollisionWorld.

@@ -188,6 +188,7 @@ std::vector<learning::Source> SmallGeneratedSet() {
 learning::MapSpec SmallMapSpec(int jobs) {
   learning::MapSpec spec;
   spec.params.base_mode = mapping::BaseMode::kFixedGiven;
+  spec.params.relax_collisions = true;
   spec.adapter.stride = 5;
   spec.jobs = jobs;
   return spec;
@@ -354,6 +355,7 @@ TEST(SharedData, TwoAssemblyTrialsLearnPositionOnly) {
   learning::MapSpec map;
   map.params.base_mode = mapping::BaseMode::kFixedOptimised;
   map.params.base_search_frames = 10;
+  map.params.relax_collisions = true;
   map.adapter.stride = 4;
   map.jobs = 2;
   const auto mapped = learning::MapSources(EmptyWorld(), sources, map);

@@ -353,10 +353,13 @@ TEST(ArmMapping, ATargetInsideAnObstacleIsRelaxedOutOfItOrFailsInCollision) {
   ball->pose.translation() = flange;
   ball->shapes.push_back(scene::ObjectShape{scene::Geometry::Sphere(0.08), Isometry3d::Identity()});
   MappingParams p = ExactParams(g);
+  p.relax_collisions = true;
   p.scene = scene::Scene::Empty()->Apply({scene::SceneChange::Add(ball)});
-  {
+  for (const bool relax : {false, true}) {
+    // Without relax_collisions (the default), and without any relaxation, the frame fails.
     MappingParams strict = p;
-    strict.allow_relaxation = false;
+    if (relax) strict.allow_relaxation = false;
+    else strict.relax_collisions = false;
     Mapper mapper(Madar(), strict);
     const FrameMapping r = mapper.MapFrame(g.frames[0]);
     EXPECT_FALSE(r.ok);
@@ -406,6 +409,7 @@ Generated HangingArms(int frames) {
 TEST(ArmMapping, HangingArmsInsideTheBaseMapToTheNearestCollisionFreeConfiguration) {
   const Generated g = HangingArms(6);
   MappingParams p = ExactParams(g);
+  p.relax_collisions = true;
   std::array<double, 2> exact_a{};
   {
     MappingParams strict = p;
@@ -462,6 +466,7 @@ TEST(ArmMapping, FramesThatMapWithoutTheCollisionRelaxationAreUnchanged) {
   for (const bool mobile : {false, true}) {
     const Generated g = Humanise(Motion(20, Vector3d(0.1, 0.05, 0.2), Vector3d(0.1, -0.05, 0.15)));
     MappingParams p = ExactParams(g);
+    p.relax_collisions = true;
     p.base_pose = Vector3d(0.1, 0.05, 0.2);
     if (mobile) p.base_mode = BaseMode::kMobile;
     MappingParams strict = p;
