@@ -296,6 +296,9 @@ int main(int argc, char** argv) {
       set.name = "approach";
       set.source_summary = "generated: approach.json, 216 start conditions x 1 subject (P50M), 100 Hz";
       set.map.params.base_mode = mapping::BaseMode::kMobile;
+      // The walking frames' hanging arms collide with MADAR's base on every branch: relaxed, so
+      // that the mapped motion (and the base) stays continuous; they are not samples.
+      set.map.params.relax_collisions = true;
       set.map.adapter.stride = 2;
       set.map.human_in_world_from_recording = true;
       set.map.calibrate_at_final_pose = true;
@@ -519,6 +522,7 @@ int main(int argc, char** argv) {
         j["failed"] = st.failed;
         j["failures"] = st.failures;
         j["relaxed"] = st.relaxed;
+        j["relaxed_collision"] = st.collision_relaxed;
         j["jumps"] = st.jumps;
         j["position_only"] = st.position_only;
         auto num = [](double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); };

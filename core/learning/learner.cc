@@ -79,6 +79,7 @@ MappedRecording MapOne(const collision::CollisionWorldPtr& world, const Source& 
   for (const std::string& note : result.notes) out.notes.push_back(note);
   out.failed = result.failed;
   out.relaxed = result.relaxed;
+  out.collision_relaxed = result.collision_relaxed;
   out.jumps = result.jumps;
   out.position_only = result.position_only;
   out.fixed_base = result.fixed_base;
@@ -89,6 +90,7 @@ MappedRecording MapOne(const collision::CollisionWorldPtr& world, const Source& 
   out.states.resize(static_cast<Eigen::Index>(n), nv);
   out.ok.assign(n, 0);
   out.jump.assign(n, 0);
+  out.frame_collision_relaxed.assign(n, 0);
   for (int s = 0; s < 2; ++s) {
     out.tracked[s].assign(n, 0);
     out.hand_mapped[s].assign(n, 0);
@@ -107,6 +109,7 @@ MappedRecording MapOne(const collision::CollisionWorldPtr& world, const Source& 
       if (out.first_failure.empty()) out.first_failure = "t = " + Num(f.time) + " s: " + f.message;
     }
     out.jump[k] = f.jump;
+    out.frame_collision_relaxed[k] = f.left.collision_relaxed || f.right.collision_relaxed;
     for (int s = 0; s < 2; ++s) {
       const mapping::ArmMapping& arm = f.arm(static_cast<mapping::Side>(s));
       out.tracked[s][k] = arm.tracked;
@@ -228,6 +231,7 @@ std::map<std::string, std::string> MappingParametersText(const MapSpec& spec) {
   m["jump_threshold_rad"] = Num(p.jump_threshold_rad);
   m["base_jump_threshold_m"] = Num(p.base_jump_threshold_m);
   m["allow_relaxation"] = p.allow_relaxation ? "true" : "false";
+  if (p.relax_collisions) m["relax_collisions"] = "true";  // absent = false (the models learned before it)
   m["scene"] = p.scene ? p.scene->name() : std::string("empty");
   m["margin"] = p.margin == collision::Margin::kPlanning ? "planning" : p.margin == collision::Margin::kValidation ? "validation" : "none";
   m["seed_state"] = p.seed_state;
@@ -281,11 +285,17 @@ LearnedModel LearnModel(const robot::RobotModel& robot, const std::vector<Mapped
   st.tracking_error_max = st.dissimilarity_max = st.position_error_max = 0;
   st.orientation_error_max = std::numeric_limits<double>::quiet_NaN();
   double t_sum = 0, l_sum = 0;
+  int collision_relaxed_left_out = 0;
   for (const MappedRecording& rec : mapped) {
     if (!spec.labels.empty() && std::find(spec.labels.begin(), spec.labels.end(), rec.label) == spec.labels.end()) continue;
     std::vector<int> rows;
     for (std::size_t k = 0; k < rec.time.size(); ++k) {
-      bool use = rec.ok[k];
+      bool use = rec.ok[k] != 0;
+      const bool relaxed = k < rec.frame_collision_relaxed.size() && rec.frame_collision_relaxed[k];
+      if (use && relaxed && !spec.use_collision_relaxed) {
+        use = false;
+        ++collision_relaxed_left_out;
+      }
       for (int s = 0; s < 2 && use; ++s) {
         if (g.needs_arm[s] && !rec.tracked[s][k]) use = false;
         if ((g.needs_hand[s] || pg.needs_hand[s]) && !rec.hand_mapped[s][k]) use = false;
@@ -314,6 +324,7 @@ LearnedModel LearnModel(const robot::RobotModel& robot, const std::vector<Mapped
     st.frames_total += static_cast<int>(rec.time.size());
     st.failed += rec.failed;
     st.relaxed += rec.relaxed;
+    st.collision_relaxed += rec.collision_relaxed;
     st.jumps += rec.jumps;
     st.position_only += rec.position_only;
     for (const auto& [reason, count] : rec.failures) st.failures[reason] += count;
@@ -459,6 +470,11 @@ LearnedModel LearnModel(const robot::RobotModel& robot, const std::vector<Mapped
     pv.mapping_parameters[key] = text;
   }
   pv.mapping_parameters["origin"] = spec.origin;
+  if (collision_relaxed_left_out > 0) {
+    pv.mapping_parameters["collision_relaxed_frames"] =
+        std::to_string(collision_relaxed_left_out) +
+        " frames relaxed to avoid a collision: mapped, not used as samples";
+  }
   synergy::ValidateModel(model, "model '" + spec.name + "'");
   return learned;
 }
