@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <functional>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -13,6 +15,7 @@
 #include "core/collision/collision_checker.h"
 #include "core/common/error.h"
 #include "core/common/log.h"
+#include "core/planning/group_checker.h"
 #include "core/planning/planner.h"
 #include "core/tasks/task.h"
 #include "core/trajectory/sampling.h"
@@ -396,8 +399,27 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
         throw InvalidArgument("goal.task.parameters", "task '" + task_name + "' is sampled over its own parameter "
                                                       "ranges; fixing parameters is not supported by this server version");
       }
+      // A named model with B_k for this group: each draw takes the collision-free IK branch combination
+      // nearest to the model's mean, the human-like branch of its demonstrations, as the thesis's
+      // Table 4.2 queries do (docs/server.md). Otherwise the combination nearest to the start, which
+      // the query procedure then checks.
+      Eigen::VectorXd reference;
+      std::unique_ptr<planning::GroupChecker> task_checker;
+      std::function<bool(const Eigen::VectorXd&)> accept;
+      const std::string& named = r.model();
+      if (!named.empty() && named != "auto" && named != "none") {
+        ModelRegistry::CheckName(named, "model");
+        const auto entry = state.models->Find(named, "model");
+        if (entry->box && entry->box->mean().size() == static_cast<Eigen::Index>(group.variables.size())) {
+          reference = start;
+          robot.SetGroupValues(group, entry->box->mean(), reference);
+          task_checker = std::make_unique<planning::GroupChecker>(p.world, group.name, start,
+                                                                  q.params.motion_resolution_rad, &allowed());
+          accept = [&](const Eigen::VectorXd& full) { return task_checker->IsValid(robot.GetGroupValues(group, full)); };
+        }
+      }
       const TaskSets sets = SampleTaskSets(model, group, task, start, q.params.query.num_sampled_queries,
-                                           r.seed() != 0 ? r.seed() : 1);
+                                           r.seed() != 0 ? r.seed() : 1, accept ? &reference : nullptr, accept);
       start_set.out = sets.start;
       goal.out = sets.goal;
       goal.requested = sets.draws;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <functional>
@@ -784,6 +785,36 @@ TEST_F(ServerTest, PlanTaskGoalAssembly) {
     EXPECT_GE(out.result().timed_trajectory().points_size(), 2);
   }
   r.clear_allowed_collisions();
+
+  // With the Assembly model named, each draw takes the collision-free IK branch nearest to the
+  // model's B_k mean (the human-like branch of its demonstrations): the queries project onto B_k
+  // and ZOS-RRTConnect solves, where the branch nearest to the start gave no valid projection.
+  // (The shipped Assembly model, under another name: this server's own "assembly" is a test model.)
+  {
+    std::ifstream in(std::string(SYNERGOS_TEST_ROBOTS_DIR) + "/madar/models/assembly.synm", std::ios::binary);
+    v1::PutModelRequest put;
+    put.set_name("srv_shipped_assembly");
+    put.set_file(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()));
+    v1::PutModelResponse po;
+    const grpc::Status s = synergies_->PutModel(Ctx().get(), put, &po);
+    ASSERT_TRUE(s.ok()) << s.error_message();
+  }
+  r.set_model("srv_shipped_assembly");
+  r.set_planner("zos_rrtconnect");
+  r.set_num_instances(4);
+  const grpc::Status own = planning_->Plan(Ctx(30).get(), r, &out);
+  ASSERT_TRUE(own.ok()) << own.error_message();
+  EXPECT_EQ(out.result().status().code(), v1::Status::SUCCESS) << out.result().status().reason();
+  EXPECT_GE(out.result().metrics().num_valid_queries(), 1);
+  EXPECT_GE(out.result().timed_trajectory().points_size(), 2);
+  {
+    v1::DeleteModelRequest del;
+    del.set_name("srv_shipped_assembly");
+    v1::DeleteModelResponse dout;
+    ASSERT_TRUE(synergies_->DeleteModel(Ctx().get(), del, &dout).ok());
+  }
+  r.set_model("none");
+  r.set_planner("rrtconnect");
 
   r.mutable_goal()->mutable_task()->set_task("no_such_task");
   ExpectError(planning_->Plan(Ctx().get(), r, &out), grpc::StatusCode::NOT_FOUND, "goal.task.task");
