@@ -26,6 +26,7 @@
 #include "core/robot/robot_model.h"
 #include "core/scene/scene.h"
 #include "core/tasks/task_file.h"
+#include "tools/tool_args.h"
 
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
@@ -55,35 +56,28 @@ struct Options {
   bool dry_run = false;
 };
 
-std::string Need(int& i, int argc, char** argv) {
-  if (i + 1 >= argc) throw InvalidArgument(argv[i], "expected a value");
-  return argv[++i];
-}
-
 Options Parse(int argc, char** argv) {
   Options o;
-  if (const char* env = std::getenv("SYNERGOS_DATA_DIR")) o.data_dir = env;
-  if (o.data_dir.empty()) o.data_dir = SYNERGOS_DEFAULT_DATA_DIR;
-  if (const char* env = std::getenv("SYNERGOS_ROBOTS_DIR")) o.robots_dir = env;
-  if (o.robots_dir.empty()) o.robots_dir = SYNERGOS_DEFAULT_ROBOTS_DIR;
+  o.data_dir = tools::DirFromEnv("SYNERGOS_DATA_DIR", SYNERGOS_DEFAULT_DATA_DIR);
+  o.robots_dir = tools::DirFromEnv("SYNERGOS_ROBOTS_DIR", SYNERGOS_DEFAULT_ROBOTS_DIR);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
       std::fputs(kHelp, stdout);
       std::exit(0);
     } else if (a == "--data-dir") {
-      o.data_dir = Need(i, argc, argv);
+      o.data_dir = tools::NeedValue(i, argc, argv);
     } else if (a == "--robots-dir") {
-      o.robots_dir = Need(i, argc, argv);
+      o.robots_dir = tools::NeedValue(i, argc, argv);
     } else if (a == "--task") {
-      o.task = Need(i, argc, argv);
+      o.task = tools::NeedValue(i, argc, argv);
     } else if (a == "--jobs") {
-      o.jobs = std::stoi(Need(i, argc, argv));
+      o.jobs = std::stoi(tools::NeedValue(i, argc, argv));
       if (o.jobs < 1) throw InvalidArgument("--jobs", "expected >= 1");
     } else if (a == "--source") {
-      o.only.push_back(Need(i, argc, argv));
+      o.only.push_back(tools::NeedValue(i, argc, argv));
     } else if (a == "--out") {
-      o.out = Need(i, argc, argv);
+      o.out = tools::NeedValue(i, argc, argv);
     } else if (a == "--dry-run") {
       o.dry_run = true;
     } else {
