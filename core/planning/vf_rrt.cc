@@ -89,6 +89,33 @@ ob::PlannerStatus VfRrt::solve(const ob::PlannerTerminationCondition& ptc) {
   if (nn_->size() == 0) return ob::PlannerStatus::INVALID_START;
   const ob::State* goal_state = pis_.nextGoal(ptc);
   if (goal_state == nullptr) return ob::PlannerStatus::INVALID_GOAL;
+  // Join the goal when a node is within one step of it (Algorithm 10, line 1, with q_bias the
+  // goal): every new node, and the roots too, so a goal within a step of the start is not left
+  // to the field to find.
+  const auto join_goal = [&](Motion* m) {
+    if (si_->distance(m->state, goal_state) > step_) return false;
+    ++motions_checked_;
+    if (!si_->checkMotion(m->state, goal_state)) return false;
+    ++motions_valid_;
+    auto* g = new Motion;
+    g->state = si_->allocState();
+    si_->copyState(g->state, goal_state);
+    g->parent = m;
+    nn_->add(g);
+    goal_motion_ = g;
+    return true;
+  };
+  bool solved = false;
+  if (goal_motion_ == nullptr) {
+    std::vector<Motion*> roots;
+    nn_->list(roots);
+    for (Motion* m : roots) {
+      if (m->parent == nullptr && join_goal(m)) {
+        solved = true;
+        break;
+      }
+    }
+  }
 
   if (!sampler_) {
     sampler_ = si_->allocStateSampler();
@@ -101,10 +128,9 @@ ob::PlannerStatus VfRrt::solve(const ob::PlannerTerminationCondition& ptc) {
   Motion rmotion;
   rmotion.state = si_->allocState();
   ob::State* new_state = si_->allocState();
-  bool solved = false;
   iterations_ = 0;
 
-  while (!ptc) {
+  while (!solved && !ptc) {
     if (max_iterations_ > 0 && iterations_ >= max_iterations_) break;
     ++iterations_;
     const bool to_goal = rng_.uniform01() < goal_bias_;
@@ -142,20 +168,9 @@ ob::PlannerStatus VfRrt::solve(const ob::PlannerTerminationCondition& ptc) {
     si_->copyState(m->state, new_state);
     m->parent = near;
     nn_->add(m);
-    // Join the goal when it is within one step (Algorithm 10, line 1, with q_bias the goal).
-    if (si_->distance(m->state, goal_state) <= step_) {
-      ++motions_checked_;
-      if (si_->checkMotion(m->state, goal_state)) {
-        ++motions_valid_;
-        auto* g = new Motion;
-        g->state = si_->allocState();
-        si_->copyState(g->state, goal_state);
-        g->parent = m;
-        nn_->add(g);
-        goal_motion_ = g;
-        solved = true;
-        break;
-      }
+    if (join_goal(m)) {
+      solved = true;
+      break;
     }
   }
   si_->freeState(rmotion.state);

@@ -179,6 +179,33 @@ TEST_P(FieldTest, ModifiedVfRrtSolvesDeterministicallyWithLowerUpstream) {
 INSTANTIATE_TEST_SUITE_P(Table48, FieldTest, ::testing::Range(0, fx::kNumFields),
                          [](const ::testing::TestParamInfo<int>& info) { return fx::FieldName(info.param); });
 
+// A goal within one step of the start is joined at once (Algorithm 10, line 1, applied to the
+// root), not left to the field: the vortex would carry the tree around the square first.
+TEST(FirstOrder, ModifiedVfRrtJoinsAGoalWithinOneStepOfTheStart) {
+  const auto field = std::make_shared<fx::UnitSquareField>(0);
+  const Eigen::VectorXd start = fx::FieldStart();
+  Eigen::VectorXd goal = start;
+  goal[0] += 0.5 * kSquareStep;
+  const auto u = fx::MakeUnitSquare(start, goal, 41);
+  auto planner = std::make_shared<VfRrt>(u.si, field);
+  planner->setRange(kSquareStep);
+  planner->setMaxIterations(200000);
+  const Solved s = SolveSquare(u, planner, 10.0);
+  ASSERT_TRUE(s.ok);
+  EXPECT_EQ(planner->iterations(), 0u);
+  ASSERT_EQ(s.path.size(), 2u);
+  EXPECT_EQ((s.path.front() - start).norm(), 0.0);
+  EXPECT_EQ((s.path.back() - goal).norm(), 0.0);
+  // One step and a half away, the tree has to grow.
+  goal[0] = start[0] + 1.5 * kSquareStep;
+  const auto far = fx::MakeUnitSquare(start, goal, 41);
+  auto grown = std::make_shared<VfRrt>(far.si, field);
+  grown->setRange(kSquareStep);
+  grown->setMaxIterations(200000);
+  ASSERT_TRUE(SolveSquare(far, grown, 10.0).ok);
+  EXPECT_GT(grown->iterations(), 0u);
+}
+
 TEST(FirstOrder, OriginalVfRrtSolvesTheVortexWithAFixedSeed) {
   const auto field = std::make_shared<fx::UnitSquareField>(0);
   std::vector<Eigen::VectorXd> paths[2];
