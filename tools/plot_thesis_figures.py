@@ -11,6 +11,8 @@ and writes PNGs into OUT_DIR:
   fig4_15_four_regions.png   Fig 4.15: the four regions, the trees and paths of FOS-BKPIECE,
                              VF-RRT and RRT* (first run)
   table5_3_hand_arm.png      Table 5.3: ours beside the thesis's, per configuration
+  fig4_5_likeness_time.png   Fig 4.5: normalised time t̂ against the likeness L and k, with the fitted
+                             plane, ours and from the thesis's Tables 4.2 and 4.3
 A figure whose data is missing is skipped. Needs numpy and matplotlib (Debian python3-matplotlib);
 exits with status 3 and a message when they are missing.
 """
@@ -254,6 +256,52 @@ def table5_3(results, out, written):
     save(fig, out, "table5_3_hand_arm.png", written)
 
 
+# ---- Fig 4.5 ---------------------------------------------------------------------------------
+
+SHORT = {"assembly": "Ass.", "pouring": "Pour.", "box": "Box", "free_movement": "Free"}
+
+
+def draw_plane(ax, side, title):
+    points = [p for p in side["points"] if p.get("t_hat") is not None and p.get("likeness") is not None]
+    colours = {"assembly": "tab:blue", "pouring": "tab:orange", "box": "tab:green"}
+    markers = {"assembly": "o", "pouring": "s", "box": "^", "free_movement": "D"}
+    for p in points:
+        ax.scatter([p["likeness"]], [p["k"]], [p["t_hat"]], color=colours.get(p["task"], "k"),
+                   marker=markers.get(p["synergies"], "o"), s=36, depthshade=False)
+        ax.text(p["likeness"], p["k"], p["t_hat"] + 0.04, "%s/%s" % (SHORT.get(p["task"], p["task"]),
+                SHORT.get(p["synergies"], p["synergies"])), fontsize=6)
+    plane = side["plane"]
+    ks = [p["k"] for p in points] or [0, 10]
+    zs = [0.0, 1.0] + [p["t_hat"] for p in points]
+    if plane.get("determined"):
+        L, K = np.meshgrid(np.linspace(0, 1, 11), np.linspace(min(ks), max(ks), 11))
+        Z = plane["k0"] + plane["k_likeness"] * L + plane["k_dimension"] * K
+        ax.plot_surface(L, K, Z, alpha=0.25, color="tab:purple")
+        zs += [float(Z.min()), float(Z.max())]
+        title += "\nplane: %.3g %+.3g L %+.3g k" % (plane["k0"], plane["k_likeness"], plane["k_dimension"])
+    else:
+        title += "\nplane not determined (%d points)" % plane.get("points", 0)
+    ax.set_xlabel("L")
+    ax.set_ylabel("k")
+    ax.set_zlabel("t̂")
+    ax.set_xlim(0, 1)
+    ax.set_zlim(min(zs) - 0.05, max(zs) + 0.05)
+    ax.set_title(title, fontsize=9)
+
+
+def fig4_5(results, out, written):
+    data = load(results, "fig4_5")
+    if data is None:
+        return
+    fig = plt.figure(figsize=(11, 4.8), dpi=100)
+    draw_plane(fig.add_subplot(1, 2, 1, projection="3d"), data["ours"], "ours (Table 4.2 runs, shipped models)")
+    draw_plane(fig.add_subplot(1, 2, 2, projection="3d"), data["thesis"], "thesis (Tables 4.2, 4.3)")
+    fig.suptitle("Fig 4.5: normalised time t̂ against the likeness L and k (task/synergies; 0 % cells left out)",
+                 fontsize=10)
+    fig.tight_layout()
+    save(fig, out, "fig4_5_likeness_time.png", written)
+
+
 def main(argv):
     if len(argv) < 2:
         print(__doc__)
@@ -262,7 +310,7 @@ def main(argv):
     out = argv[2] if len(argv) > 2 else results
     os.makedirs(out, exist_ok=True)
     written = []
-    for draw in (fig4_8, fig4_13, fig4_15, table5_3):
+    for draw in (fig4_8, fig4_13, fig4_15, table5_3, fig4_5):
         draw(results, out, written)
     for w in written:
         print("figure: %s" % w)

@@ -14,6 +14,7 @@ add_executable(synergos-bench
   bench_trajectory_stream.cc
   bench_thesis.cc
   bench_task_queries.cc
+  likeness_fit.cc
   experiment_log.cc
   reference_queries.cc
   task_world.cc
@@ -52,4 +53,10 @@ if(SYNERGOS_BUILD_TESTS)
     DEPS synergos::tasks synergos::synergy_storage synergos::server synergos::planning synergos::scene
          synergos::collision Threads::Threads)
   target_include_directories(task_queries_test PRIVATE ${PROJECT_SOURCE_DIR})
+endif()
+
+# The arithmetic of Table 4.4 and Fig 4.5 (t̂ of Eq 4.3, the plane fit, the dense path samples).
+if(SYNERGOS_BUILD_TESTS)
+  synergos_test(NAME likeness_fit_test SOURCES likeness_fit_test.cc likeness_fit.cc DEPS synergos::common)
+  target_include_directories(likeness_fit_test PRIVATE ${PROJECT_SOURCE_DIR})
 endif()

@@ -6,8 +6,8 @@
 //
 // Usage: synergos-bench thesis [--robots DIR] [--out DIR] [--runs N] [--full] [--smoke]
 //                              [--only NAME[,NAME...]] [--figures | --no-figures]
-//        synergos-bench table4_2 | table4_2_recorded | table4_5 | table4_6 | table4_8 | table4_9
-//                       | table4_10 | table5_1 | table5_3 [same flags]
+//        synergos-bench table4_2 | table4_2_recorded | table4_4 | table4_5 | table4_6 | table4_8
+//                       | table4_9 | table4_10 | table5_1 | table5_3 [same flags]
 //   default (quick): few runs per configuration, time limits min(thesis, 10 s), anytime planners
 //   (RRT*, HD-RRT*) stopped at 2 s; --full: the thesis's 100 runs and time limits; --smoke: one or
 //   two runs with short caps (the ctest check of the harness). Figures: <out>/<name>.fig.json beside
@@ -24,6 +24,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -61,6 +62,7 @@
 #include "core/synergy/basis.h"
 #include "core/synergy/box.h"
 #include "core/synergy/human_likeness.h"
+#include "core/synergy/likeness.h"
 #include "core/synergy/storage.h"
 #include "core/synergy/vector_field.h"
 #include "core/tasks/grasp_taxonomy.h"
@@ -68,8 +70,11 @@
 #include "core/tasks/sampling.h"
 #include "core/tasks/task_file.h"
 #include "server/goals.h"
+#include "server/model_registry.h"
+#include "server/model_selection.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/experiment_log.h"
+#include "tests/bench/likeness_fit.h"
 #include "tests/bench/task_world.h"
 #include "tests/planning/bookshelf_problem.h"
 #include "tests/planning/fos_examples.h"
@@ -1861,6 +1866,509 @@ Experiment Table53(Madar& m, const Options& opt, planning::ThreadPool& pool) {
   return e;
 }
 
+// ---- Table 4.4: virtual synergies of one plan (Section 4.2.3, procedure (a)-(d)) -------------
+
+// The demonstrated synergy sets of Tables 4.3 and 4.4, in the thesis's column order.
+const char* const kDemonstrated[] = {"assembly", "pouring", "box", "free_movement"};
+constexpr int kNumDemonstrated = 4;
+
+// Thesis Table 4.4: L(Ŝ_V, S_A) of each task's virtual basis and Assembly, Pouring, Box,
+// Free-movement.
+std::array<double, kNumDemonstrated> ThesisTable44(const std::string& task) {
+  if (task == "assembly") return {0.2416, 0.1916, 0.1021, 0.4966};
+  if (task == "pouring") return {0.2079, 0.3448, 0.0645, 0.4739};
+  if (task == "box") return {0.0999, 0.1005, 0.2146, 0.5132};
+  return {0.4020, 0.1082, 0.1254, 0.6559};  // bottle
+}
+
+// L as the report shows it: four decimals, or e^(log L) below 1e-4 (as docs/models.md).
+std::string LikenessText(double log_l) {
+  if (!std::isfinite(log_l)) return "–";
+  char buf[32];
+  if (log_l > std::log(1e-4)) {
+    std::snprintf(buf, sizeof buf, "%.4f", std::exp(log_l));
+  } else {
+    std::snprintf(buf, sizeof buf, "e^%.0f", log_l);
+  }
+  return buf;
+}
+
+// The robot state of a task run: home, or (when the grasped objects touch the body at home) the
+// first start configuration that is free at contact (as Table42Task).
+Eigen::VectorXd TaskStartState(Madar& m, const TaskWorld& tw, const server::TaskSets& sets,
+                               collision::CollisionChecker& contact_checker) {
+  const robot::Group& arms = m.model->FindGroup("arms");
+  Eigen::VectorXd start_state = m.home;
+  if (!contact_checker.InCollision(start_state, *tw.world->AllPairs(), collision::Margin::kNone))
+    return start_state;
+  for (const Eigen::VectorXd& q : sets.start) {
+    Eigen::VectorXd s = m.home;
+    m.model->SetGroupValues(arms, q, s);
+    if (!contact_checker.InCollision(s, *tw.world->AllPairs(), collision::Margin::kNone)) return s;
+  }
+  return start_state;
+}
+
+// What the runs of one task (and one IK-branch reference of its sampling) gave.
+struct VirtualCase {
+  std::string task, expected, sampling;  // sampling: the model whose B_k mean picks the IK branches
+  int runs = 0, planned = 0, held = 0, free_first = 0;
+  std::vector<std::array<double, kNumDemonstrated>> log_l;  // per solved (a): log L(Ŝ_V, S_A)
+  std::vector<int> samples;                                 // per solved (a): samples of the PCA
+  std::map<std::string, int> chosen;                        // (c) without Free-movement
+};
+
+struct Table44Result {
+  Experiment e;
+  std::vector<VirtualCase> cases;
+  std::string markdown;  // the likeness tables, after the experiment's section
+};
+
+// Table 4.4 (end of Section 4.2.3): per task and run, (a) one plan with the Free-movement synergies
+// (the Table 4.2 task world, N_c draws, query procedure and race), (b) a PCA of the plan's samples
+// — the solution path sampled every 0.02 rad (DensifyPath), the configurations a constant-speed
+// execution of the plan passes — giving the virtual basis Ŝ_V (server::SampleBasis), (c) L(Ŝ_V, S_A)
+// for the demonstrated bases and the most alike one (server::RankModels, as Synergies.SelectForTask
+// and Plan's model "auto"), Free-movement disregarded, (d) the task planned again with it.
+Table44Result Table44(Madar& m, const Options& opt, planning::ThreadPool& pool) {
+  const Clock::time_point t0 = Clock::now();
+  const robot::Group& arms = m.model->FindGroup("arms");
+  server::ModelRegistry registry(m.model, m.robots + "/madar/models", m.robots + "/madar/models");
+  registry.Reload();
+  const std::vector<std::string> candidates(kDemonstrated, kDemonstrated + kNumDemonstrated);
+  std::vector<bool> continuous;
+  for (int v : arms.variables) {
+    continuous.push_back(m.model->variables()[static_cast<std::size_t>(v)].topology ==
+                         robot::Topology::kContinuous);
+  }
+  const auto free_box = m.Box("free_movement");
+  const auto reference = m.Tree("free_movement");
+  Table44Result out;
+  Experiment& e = out.e;
+  e.name = "table4_4";
+  e.title =
+      "Table 4.4 — virtual synergies of one Free-movement plan and the most alike demonstrated synergies";
+  e.date = UtcNow();
+  e.runs_per_planner = opt.Runs(5, 1);
+  e.time_limit_s = opt.Limit(100.0, 2.0);
+  e.seed = 4200;  // the draws of Table 4.2's runs
+  e.setup =
+      "Procedure (a)-(d) of Section 4.2.3 per task and run. (a) ZOS-RRTConnect with the Free-movement "
+      "synergies (k = " +
+      std::to_string(free_box->dimension()) +
+      ") exactly as Table 4.2: the task's world, N_c = 100 draws turned into arm configurations by "
+      "closed-form "
+      "IK (per draw the collision-free branch nearest to the mean of the B_k named in the configuration, "
+      "timed "
+      "as `sampling`), n_c = 10, 10 instances racing on the 2-thread pool, ε = 1 rad, motion resolution 0.02 "
+      "rad. (b) The samples of the plan are its solution path (q_start, q'_start, the path in B_k, q'_goal, "
+      "q_goal) sampled every 0.02 rad (the largest joint step), i.e. the configurations of a constant-speed "
+      "execution of the plan recorded at a fixed rate, as the demonstrations are recorded; their PCA is the "
+      "virtual basis Ŝ_V (`server::SampleBasis`). The tree states were not used: they are samples of the "
+      "Free-movement B_k itself and would mostly return it. (c) L(Ŝ_V, S_A) (Eq 3.14-3.17) for the shipped "
+      "Assembly, Pouring, Box and Free-movement models, ranked by `server::RankModels` (the code of "
+      "Synergies.SelectForTask and Plan's model \"auto\"); the most alike one with Free-movement disregarded "
+      "is S_A. (d) The same draws planned again with S_A's synergies. IK branches: \"own B_k\" rows pick "
+      "them as Table 4.2 does (the task's own model; Bottle: Assembly), which an unseen task could not do "
+      "and which pulls the samples toward the own basis; \"Free-movement B_k\" rows pick the branch nearest "
+      "to the Free-movement B_k's mean, the only synergies an unseen task has. Rows (d) only run after a "
+      "solved (a).";
+  e.columns = {Prop::kSamplingTime, Prop::kQueryTime,       Prop::kSearchTime,   Prop::kValidQueries,
+               Prop::kLength,       Prop::kCollisionChecks, Prop::kFractionInBox};
+  e.baseline = -1;
+  const std::vector<std::string> tasks =
+      opt.mode == Mode::kSmoke ? std::vector<std::string>{"pouring"}
+                               : std::vector<std::string>{"assembly", "pouring", "box", "bottle"};
+  std::vector<std::string> samplings = {"own"};
+  if (opt.mode != Mode::kSmoke) samplings.push_back("free_movement");
+  for (const std::string& sampling : samplings) {
+    for (const std::string& task : tasks) {
+      const std::string own = task == "bottle" ? "assembly" : task;
+      const std::string branch_model = sampling == "own" ? own : "free_movement";
+      const std::string tag = task + (sampling == "own" ? "" : "_free_branches");
+      const std::string where = sampling == "own" ? "own B_k branches" : "Free-movement B_k branches";
+      VirtualCase vc;
+      vc.task = task;
+      vc.expected = own;
+      vc.sampling = branch_model;
+      const std::size_t first = e.planners.size();
+      e.planners.resize(first + 2);
+      PlannerRecord& pa = e.planners[first];
+      PlannerRecord& pd = e.planners[first + 1];
+      pa.name = "geometric_ZOS-RRTConnect_free_movement_" + tag;
+      pa.label = task + ", " + where +
+                 ": (a) Free-movement synergies (k = " + std::to_string(free_box->dimension()) + ")";
+      pd.name = "geometric_ZOS-RRTConnect_most_alike_" + tag;
+      pd.label = task + ", " + where + ": (d) the most alike demonstrated synergies";
+      const TaskWorld tw = BuildTaskWorld(m.model, m.robots, task);
+      planning::MotionPlanner planner(tw.world, pool);
+      collision::CollisionChecker contact_checker(tw.world);
+      planning::GroupChecker sampling_checker(tw.world, "arms", m.home, 0.02);
+      const auto branch_box = m.Box(branch_model);
+      for (int run = 0; run < e.runs_per_planner; ++run) {
+        const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
+        ++vc.runs;
+        const Clock::time_point ts = Clock::now();
+        const server::TaskSets sets =
+            SampleTable42Sets(m.model, tw, *branch_box, 100, seed, sampling_checker);
+        const double sampling_s = Since(ts);
+        const Eigen::VectorXd start_state = TaskStartState(m, tw, sets, contact_checker);
+        auto plan = [&](const std::shared_ptr<const synergy::SynergyBox>& box, PlannerRecord& p,
+                        const std::string& model) {
+          planning::PlanningRequest q;
+          q.group = "arms";
+          q.start_state = start_state;
+          q.start_set = planning::ConfigurationSet::List(sets.start);
+          q.goal = planning::ConfigurationSet::List(sets.goal);
+          q.planner = planning::kZosRrtConnect;
+          q.box = box;
+          q.allowed_time = e.time_limit_s;
+          q.seed = seed;
+          q.params.instances = 10;
+          q.params.query.num_sampled_queries = 100;
+          if (p.settings.empty()) p.settings = RequestSettings(q, model);
+          if (sets.start.empty() || sets.goal.empty()) {
+            planning::PlanningResult res;
+            res.status = sets.start.empty() ? planning::PlanningStatus::kInvalidStart
+                                            : planning::PlanningStatus::kInvalidGoal;
+            res.message = "no reachable, collision-free task configuration";
+            return res;
+          }
+          return planner.Plan(q);
+        };
+        const planning::PlanningResult first_plan = plan(free_box, pa, "free_movement");
+        pa.runs.push_back(Record(first_plan, sampling_s, reference.get()));
+        if (first_plan.status != planning::PlanningStatus::kSolved) {
+          if (pa.note.empty()) {
+            pa.note = std::string("first unsolved run: ") + planning::ToString(first_plan.status) + " — " +
+                      first_plan.message;
+          }
+          continue;
+        }
+        ++vc.planned;
+        const std::vector<Eigen::VectorXd> samples = DensifyPath(first_plan.path, 0.02, continuous);
+        const synergy::SynergyBasis virtual_basis = server::SampleBasis(*m.model, arms, samples, "samples");
+        const std::vector<server::RankedModel> ranked = server::RankModels(
+            registry, *m.model, arms, virtual_basis, samples, "", candidates, "candidates");
+        std::array<double, kNumDemonstrated> log_l;
+        log_l.fill(kMissing);
+        for (const server::RankedModel& r : ranked) {
+          for (int i = 0; i < kNumDemonstrated; ++i) {
+            if (r.entry->name == kDemonstrated[i]) log_l[static_cast<std::size_t>(i)] = r.log_likeness;
+          }
+        }
+        vc.log_l.push_back(log_l);
+        vc.samples.push_back(static_cast<int>(samples.size()));
+        std::string chosen;
+        for (const server::RankedModel& r : ranked) {
+          if (r.entry->name != "free_movement") {
+            chosen = r.entry->name;
+            break;
+          }
+        }
+        ++vc.chosen[chosen];
+        vc.held += chosen == own ? 1 : 0;
+        vc.free_first += ranked.front().entry->name == "free_movement" ? 1 : 0;
+        const planning::PlanningResult second = plan(m.Box(chosen), pd, "most alike: " + chosen);
+        pd.runs.push_back(Record(second, sampling_s, reference.get()));
+        if (second.status != planning::PlanningStatus::kSolved && pd.note.empty()) {
+          pd.note = "first unsolved run (" + chosen + "): " + planning::ToString(second.status) + " — " +
+                    second.message;
+        }
+      }
+      std::ostringstream chosen_text;
+      for (const auto& [name, n] : vc.chosen)
+        chosen_text << (chosen_text.tellp() > 0 ? ", " : "") << name << " ×" << n;
+      if (!vc.chosen.empty())
+        pd.note = "S_A chosen: " + chosen_text.str() + (pd.note.empty() ? "" : "; " + pd.note);
+      out.cases.push_back(std::move(vc));
+    }
+  }
+  e.total_seconds = Since(t0);
+
+  // The likeness tables (Table 4.4 beside ours) and the direction of the thesis.
+  std::ostringstream md;
+  md << "### Table 4.4: L(Ŝ_V, S_A), the virtual basis of one Free-movement plan against the demonstrated "
+        "bases\n\n";
+  md << "Ours: the median over the runs whose plan (a) was solved (L below 1e-4 as e^(log L)); thesis: "
+        "Table 4.4. \"most alike\": the demonstrated basis of largest L with Free-movement disregarded, per "
+        "run; the thesis's direction is that it is the task's own (Bottle: Assembly).\n\n";
+  md << "| virtual basis | IK branches | plans (a) / runs | PCA samples (median) | Assembly | Pouring | Box "
+        "| "
+        "Free-movement | most alike (Free disregarded) | direction held |\n";
+  md << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  int planned_all = 0, held_all = 0;
+  for (const VirtualCase& vc : out.cases) {
+    md << "| virtual " << vc.task << " | "
+       << (vc.sampling == "free_movement" ? "Free-movement B_k" : "own B_k") << " | " << vc.planned << " / "
+       << vc.runs << " | ";
+    if (vc.samples.empty()) {
+      md << "– | – | – | – | – | no plan (a) solved | – |\n";
+    } else {
+      std::vector<double> ns(vc.samples.begin(), vc.samples.end());
+      md << Num3(Quantile(ns, 0.5)) << " |";
+      for (int i = 0; i < kNumDemonstrated; ++i) {
+        std::vector<double> col;
+        for (const auto& row : vc.log_l) col.push_back(row[static_cast<std::size_t>(i)]);
+        md << " " << LikenessText(Quantile(col, 0.5)) << " |";
+      }
+      std::ostringstream chosen;
+      for (const auto& [name, n] : vc.chosen) chosen << (chosen.tellp() > 0 ? ", " : "") << name << " ×" << n;
+      md << " " << chosen.str() << " | " << vc.held << " of " << vc.planned << " (" << vc.expected << ") |\n";
+    }
+    if (vc.sampling != "free_movement") {
+      const std::array<double, kNumDemonstrated> t = ThesisTable44(vc.task);
+      md << "| | thesis | 1 plan | – | " << Num3(t[0]) << " | " << Num3(t[1]) << " | " << Num3(t[2]) << " | "
+         << Num3(t[3]) << " | " << (vc.task == "bottle" ? "assembly" : vc.task) << " | held |\n";
+    }
+    planned_all += vc.planned;
+    held_all += vc.held;
+  }
+  md << "\n";
+  std::ostringstream f;
+  f << "Direction (thesis: each virtual basis is most alike its own task's basis, Free-movement disregarded; "
+       "Bottle: Assembly): held in "
+    << held_all << " of " << planned_all << " runs with a plan (a).";
+  for (const VirtualCase& vc : out.cases) {
+    if (vc.planned == 0) {
+      f << " " << vc.task << " (" << (vc.sampling == "free_movement" ? "Free-movement" : "own")
+        << " B_k branches): no plan (a) in " << vc.runs << " runs, so no virtual basis.";
+    }
+  }
+  e.findings.push_back(f.str());
+  int free_first = 0;
+  for (const VirtualCase& vc : out.cases) free_first += vc.free_first;
+  e.findings.push_back(
+      "Free-movement itself (the basis the plans were made with) is the most alike of all four in " +
+      std::to_string(free_first) + " of " + std::to_string(planned_all) +
+      " runs (thesis: in every row of Table 4.4).");
+  out.markdown = md.str();
+  return out;
+}
+
+// ---- Fig 4.5: normalised time against likeness and k (Eq 4.3) --------------------------------
+
+// The thesis's k of Assembly, Pouring, Box, Free-movement (Table 4.2) and its Table 4.3.
+constexpr double kThesisK[kNumDemonstrated] = {2, 2, 3, 7};
+constexpr double kThesisTable43[kNumDemonstrated][kNumDemonstrated] = {{1, 0.1081, 0.0114, 0.6104},
+                                                                       {0.1081, 1, 0.0035, 0.5699},
+                                                                       {0.0114, 0.0035, 1, 0.6829},
+                                                                       {0.6104, 0.5699, 0.6829, 1}};
+
+struct Fig45Point {
+  std::string task, synergies;
+  double likeness = kMissing, k = kMissing, time = kMissing, success = kMissing, t_hat = kMissing;
+};
+
+void PlaneJson(JsonOut& j, const std::vector<Fig45Point>& pts, const PlaneFit& fit) {
+  j.Key("points").Open('[');
+  for (const Fig45Point& p : pts) {
+    j.Open('{');
+    j.Key("task").Str(p.task).Key("synergies").Str(p.synergies).Key("likeness").Number(p.likeness);
+    j.Key("k").Number(p.k).Key("time").Number(p.time).Key("success").Number(p.success).Key("t_hat").Number(
+        p.t_hat);
+    j.Close('}');
+  }
+  j.Close(']');
+  j.Key("plane").Open('{').Key("determined").Number(fit.determined ? 1 : 0).Key("points").Number(fit.points);
+  j.Key("k0")
+      .Number(fit.k0)
+      .Key("k_likeness")
+      .Number(fit.k_likeness)
+      .Key("k_dimension")
+      .Number(fit.k_dimension);
+  j.Key("rms_residual").Number(fit.rms_residual).Close('}');
+}
+
+PlaneFit FitPoints(const std::vector<Fig45Point>& pts) {
+  std::vector<double> l, k, t;
+  for (const Fig45Point& p : pts) {
+    l.push_back(p.likeness);
+    k.push_back(p.k);
+    t.push_back(p.t_hat);
+  }
+  return FitTimePlane(l, k, t);
+}
+
+std::string PlaneText(const PlaneFit& f) {
+  if (!f.determined) {
+    return "not determined (" + std::to_string(f.points) +
+           " points with a time; the plane needs 3 whose (1, L, k) are independent)";
+  }
+  std::ostringstream s;
+  s << "κ0 = " << Num3(f.k0) << ", κ_L = " << Num3(f.k_likeness) << ", κ_k = " << Num3(f.k_dimension) << " ("
+    << f.points << " points, rms residual " << Num3(f.rms_residual)
+    << (f.points == 3 ? ": exact, 3 points" : "") << "); κ_L < 0 " << (f.k_likeness < 0 ? "held" : "NOT held")
+    << ", κ_k > 0 " << (f.k_dimension > 0 ? "held" : "NOT held");
+  return s.str();
+}
+
+// Fig 4.5 from the Table 4.2 experiments of this invocation (`done`: emitted experiments by name):
+// the mean time over the solved runs of each task (Assembly, Pouring, Box) with each synergy set
+// and without synergies, t̂ of Eq 4.3, L from the Table 4.3 likeness of the shipped models, k of
+// each model, the plane fit; the same from the thesis's Tables 4.2 and 4.3. Writes
+// <out>/fig4_5.fig.json and returns the report section.
+std::string Fig45(Madar& m, const std::map<std::string, Experiment>& done, const std::string& out_dir) {
+  std::ostringstream md;
+  md << "## Fig 4.5 — normalised planning time t̂ against the likeness L and k (Eq 4.3, Tables 4.2 and "
+        "4.3)\n\n";
+  // Table 4.3 of the shipped models.
+  double log_l[kNumDemonstrated][kNumDemonstrated];
+  int k[kNumDemonstrated];
+  for (int a = 0; a < kNumDemonstrated; ++a) {
+    k[a] = m.Box(kDemonstrated[a])->dimension();
+    for (int b = 0; b < kNumDemonstrated; ++b) {
+      log_l[a][b] = a == b ? 0.0
+                           : synergy::LogTaskLikeness(m.Model(kDemonstrated[a]).zero_order->basis,
+                                                      m.Model(kDemonstrated[b]).zero_order->basis);
+    }
+  }
+  md << "Ours: the Table 4.2 experiments of this invocation (`table4_2_<task>`), the mean planning time over "
+        "the solved runs of each cell; t̂ = (t − t_min) / (t_max − t_min) over the task's cells with a time "
+        "(no synergies included, as the thesis's t_max); cells without a solved run (0 %) have no time and "
+        "are left out of t_min, t_max and the fit; a cell's success rate is shown beside it. L from the "
+        "likeness of the shipped models' zero-order bases (Table 4.3, below), k = the model's box dimension. "
+        "Thesis: its Table 4.2 times, Table 4.3 and k = 2, 2, 3, 7. The plane t̂ = κ0 + κ_L L + κ_k k is "
+        "fitted by least squares to the points of the synergy sets (the no-synergy cells only "
+        "normalise).\n\n";
+  md << "Table 4.3 of the shipped models (L, as docs/models.md): ";
+  for (int a = 0; a < kNumDemonstrated; ++a) {
+    for (int b = a + 1; b < kNumDemonstrated; ++b) {
+      md << kDemonstrated[a] << "–" << kDemonstrated[b] << " " << LikenessText(log_l[a][b])
+         << (a == kNumDemonstrated - 2 ? "" : ", ");
+    }
+  }
+  md << "; k = ";
+  for (int a = 0; a < kNumDemonstrated; ++a) md << (a ? ", " : "") << kDemonstrated[a] << " " << k[a];
+  md << ".\n\n";
+  std::vector<Fig45Point> ours, thesis;
+  std::map<std::string, double> thesis_none;  // t̂ of the thesis's no-synergy cells (Assembly, Pouring, Box)
+  std::vector<std::string> missing, extremes;
+  for (int a = 0; a < 3; ++a) {
+    const std::string task = kDemonstrated[a];
+    // Thesis: Table 4.2's columns none, Assembly, Pouring, Box, Free-movement.
+    const std::vector<TaskConfig> configs = Table42Configs(task);
+    std::vector<double> tt = {configs[0].thesis.at(Prop::kTime)};
+    for (int s = 0; s < kNumDemonstrated; ++s) {
+      for (const TaskConfig& c : configs) {
+        if (c.model == kDemonstrated[s]) tt.push_back(c.thesis.at(Prop::kTime));
+      }
+    }
+    const std::vector<double> th = NormalisedTimes(tt);
+    for (int s = 0; s < kNumDemonstrated; ++s) {
+      Fig45Point p;
+      p.task = task;
+      p.synergies = kDemonstrated[s];
+      p.likeness = kThesisTable43[a][s];
+      p.k = kThesisK[s];
+      p.time = tt[static_cast<std::size_t>(1 + s)];
+      p.success = 1.0;
+      p.t_hat = th[static_cast<std::size_t>(1 + s)];
+      thesis.push_back(p);
+    }
+    thesis_none[task] = th[0];
+    const auto it = done.find("table4_2_" + task);
+    if (it == done.end()) {
+      missing.push_back(task);
+      continue;
+    }
+    auto find = [&](const std::string& name) -> const PlannerRecord* {
+      for (const PlannerRecord& p : it->second.planners) {
+        if (p.name == name) return &p;
+      }
+      return nullptr;
+    };
+    std::vector<const PlannerRecord*> recs = {find("geometric_RRTConnect")};
+    for (int s = 0; s < kNumDemonstrated; ++s)
+      recs.push_back(find(std::string("geometric_ZOS-RRTConnect_") + kDemonstrated[s]));
+    std::vector<double> times, success;
+    for (const PlannerRecord* r : recs) {
+      times.push_back(r == nullptr ? kMissing : Summarise(*r, Prop::kTime, true).mean);
+      success.push_back(r == nullptr ? kMissing : SuccessRate(*r));
+    }
+    const std::vector<double> t_hat = NormalisedTimes(times);
+    int lo = -1, hi = -1;
+    for (int i = 0; i < static_cast<int>(times.size()); ++i) {
+      if (!std::isfinite(times[static_cast<std::size_t>(i)])) continue;
+      if (lo < 0 || times[static_cast<std::size_t>(i)] < times[static_cast<std::size_t>(lo)]) lo = i;
+      if (hi < 0 || times[static_cast<std::size_t>(i)] > times[static_cast<std::size_t>(hi)]) hi = i;
+    }
+    auto cell = [&](int i) { return i == 0 ? std::string("none") : std::string(kDemonstrated[i - 1]); };
+    if (lo >= 0 && hi != lo) {
+      extremes.push_back(task + ": t_min " + cell(lo) + ", t_max " + cell(hi));
+    } else {
+      extremes.push_back(task + ": fewer than two cells with a time, t̂ undefined");
+    }
+    for (int s = 0; s < kNumDemonstrated; ++s) {
+      Fig45Point p;
+      p.task = task;
+      p.synergies = kDemonstrated[s];
+      p.likeness = std::exp(log_l[a][s]);
+      p.k = k[s];
+      p.time = times[static_cast<std::size_t>(1 + s)];
+      p.success = success[static_cast<std::size_t>(1 + s)];
+      p.t_hat = t_hat[static_cast<std::size_t>(1 + s)];
+      ours.push_back(p);
+    }
+    Fig45Point none;
+    none.task = task;
+    none.synergies = "none";
+    none.time = times[0];
+    none.success = success[0];
+    none.t_hat = t_hat[0];
+    ours.push_back(none);  // not a point of the fit (no L)
+  }
+  if (!missing.empty()) {
+    md << "No Table 4.2 records in this invocation for:";
+    for (const std::string& t : missing) md << " " << t;
+    md << " (run `--only table4_2,table4_4`).\n\n";
+  }
+  md << "| task | synergies | k | L | success | mean time (solved runs) | t̂ ours | k thesis | L thesis | t̂ "
+        "thesis |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const Fig45Point& p : ours) {
+    const Fig45Point* t = nullptr;
+    for (const Fig45Point& q : thesis) {
+      if (q.task == p.task && q.synergies == p.synergies) t = &q;
+    }
+    md << "| " << p.task << " | " << p.synergies << " | " << Num3(p.k) << " | "
+       << (std::isnan(p.likeness) ? std::string("–") : LikenessText(std::log(p.likeness))) << " | "
+       << Num3(100 * p.success) << " % | "
+       << (std::isfinite(p.time) ? Num3(p.time * 1e3) + " ms" : std::string("– (no solved run: left out)"))
+       << " | " << Num3(p.t_hat) << " | " << (t ? Num3(t->k) : "12 (C)") << " | "
+       << (t ? Num3(t->likeness) : "–") << " | " << (t ? Num3(t->t_hat) : Num3(thesis_none[p.task]))
+       << " |\n";
+  }
+  std::vector<Fig45Point> fit_points;
+  for (const Fig45Point& p : ours) {
+    if (p.synergies != "none") fit_points.push_back(p);
+  }
+  const PlaneFit fit_ours = FitPoints(fit_points);
+  const PlaneFit fit_thesis = FitPoints(thesis);
+  md << "\n- Plane, ours: " << PlaneText(fit_ours) << ".\n";
+  md << "- Plane, the thesis's data (the same fit on Tables 4.2 and 4.3): " << PlaneText(fit_thesis)
+     << ". The thesis reports κ_L < 0 and κ_k > 0 without the values.\n";
+  md << "- Extremes of Eq 4.3 (thesis: t_min with the own synergies, t_max without synergies):";
+  for (std::size_t i = 0; i < extremes.size(); ++i) md << (i ? "; " : " ") << extremes[i];
+  md << ".\n\nFigure data `fig4_5.fig.json`, drawn as `fig4_5_likeness_time.png` by "
+        "tools/plot_thesis_figures.py.\n\n";
+  Metric("fig4_5_points", fit_ours.points);
+  if (fit_ours.determined) {
+    Metric("fig4_5_k_likeness", fit_ours.k_likeness);
+    Metric("fig4_5_k_dimension", fit_ours.k_dimension);
+  }
+  JsonOut j;
+  j.Open('{');
+  j.Key("ours").Open('{');
+  PlaneJson(j, fit_points, fit_ours);
+  j.Close('}');
+  j.Key("thesis").Open('{');
+  PlaneJson(j, thesis, fit_thesis);
+  j.Close('}');
+  j.Close('}');
+  j.Save(out_dir + "/fig4_5.fig.json");
+  return md.str();
+}
+
 // ---- driver -----------------------------------------------------------------------------------
 
 struct Suite {
@@ -1869,6 +2377,7 @@ struct Suite {
   std::vector<TargetFigures> targets;
   std::vector<std::string> written;
   std::vector<std::string> skipped;
+  std::map<std::string, Experiment> emitted;  // by name: Fig 4.5 reads the Table 4.2 runs
   int errors = 0;
 
   void Emit(const Experiment& e) {
@@ -1879,6 +2388,7 @@ struct Suite {
     WriteMarkdown(e, report);
     report.flush();
     written.push_back(path);
+    emitted[e.name] = e;
     Metric(e.name + "_seconds", e.total_seconds, "s");
     for (const PlannerRecord& p : e.planners) {
       const Summary t = Summarise(p, Prop::kTime, false);
@@ -1989,7 +2499,7 @@ int RunThesis(const std::vector<std::string>& args, const std::set<std::string>&
           "[--figures | "
           "--no-figures] "
           "[--only "
-          "table4_2,table4_2_recorded,table4_5,table4_6,table4_8,table4_9,table4_10,table5_1,table5_3]\n");
+          "table4_2,table4_2_recorded,table4_4,table4_5,table4_6,table4_8,table4_9,table4_10,table5_1,table5_3]\n");
       return 2;
     }
   }
@@ -2018,6 +2528,12 @@ int RunThesis(const std::vector<std::string>& args, const std::set<std::string>&
       if (t != "bottle") s.targets.push_back(target);
     }
     WriteTargets(s);
+  });
+  s.Run("table4_4", [&] {
+    const Table44Result t = Table44(need_madar(), opt, pool);
+    s.Emit(t.e);
+    s.report << t.markdown << Fig45(need_madar(), s.emitted, opt.out);
+    s.report.flush();
   });
   s.Run("table4_2_recorded", [&] { s.Emit(Table42Recorded(need_madar(), opt, pool)); });
   s.Run("table4_5", [&] { s.Emit(Table45(opt)); });
@@ -2050,6 +2566,9 @@ int RunT42(const std::vector<std::string>& args) {
 }
 int RunT42Recorded(const std::vector<std::string>& args) {
   return RunThesis(args, {"table4_2_recorded"});
+}
+int RunT44(const std::vector<std::string>& args) {
+  return RunThesis(args, {"table4_4"});
 }
 int RunT45(const std::vector<std::string>& args) {
   return RunThesis(args, {"table4_5"});
@@ -2085,6 +2604,9 @@ SYNERGOS_BENCH_SUITE(
     "thesis Table 4.2 on the real LEGO assembly recordings (no, own, Assembly, Free-movement "
     "synergies)",
     RunT42Recorded);
+SYNERGOS_BENCH_SUITE(
+    "table4_4", "thesis Table 4.4 and Fig 4.5: virtual synergies of a Free-movement plan; t̂ against L and k",
+    RunT44);
 SYNERGOS_BENCH_SUITE("table4_5", "thesis Table 4.5: HD-RRT* on the planar arm", RunT45);
 SYNERGOS_BENCH_SUITE("table4_6", "thesis Tables 4.6-4.7: HD-RRT* on MADAR in C and B_k, with H", RunT46);
 SYNERGOS_BENCH_SUITE("table4_8", "thesis Table 4.8: modified vs original VF-RRT on four fields", RunT48);
