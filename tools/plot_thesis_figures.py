@@ -11,6 +11,8 @@ and writes PNGs into OUT_DIR:
   fig4_15_four_regions.png   Fig 4.15: the four regions, the trees and paths of FOS-BKPIECE,
                              VF-RRT and RRT* (first run)
   table5_3_hand_arm.png      Table 5.3: ours beside the thesis's, per configuration
+  fig5_9_bookshelf_snapshots.png  Fig 5.9: snapshots of the bookshelf grasp paths of (a) RRTConnect
+                             and (b) the hand-arm planner with the proper grasp synergies (one run)
 A figure whose data is missing is skipped. Needs numpy and matplotlib (Debian python3-matplotlib);
 exits with status 3 and a message when they are missing.
 """
@@ -254,6 +256,106 @@ def table5_3(results, out, written):
     save(fig, out, "table5_3_hand_arm.png", written)
 
 
+# ---- Fig 5.9 ---------------------------------------------------------------------------------
+
+
+def box_edges(shape):
+    """The 12 edges of a scene box (world frame) as pairs of 3-D points."""
+    r = np.array(shape["rotation"])
+    c = np.array(shape["position"])
+    h = np.array(shape["size"]) / 2.0
+    corners = {}
+    for i in (-1, 1):
+        for j in (-1, 1):
+            for k in (-1, 1):
+                corners[(i, j, k)] = c + r.dot(h * np.array([i, j, k]))
+    edges = []
+    for a in corners:
+        for axis in range(3):
+            if a[axis] < 0:
+                b = list(a)
+                b[axis] = 1
+                edges.append((corners[a], corners[tuple(b)]))
+    return edges
+
+
+def draw_cylinder(ax, shape, colour):
+    r = np.array(shape["rotation"])
+    c = np.array(shape["position"])
+    t = np.linspace(0, 2 * math.pi, 24)
+    z = np.array([-shape["length"] / 2.0, shape["length"] / 2.0])
+    tt, zz = np.meshgrid(t, z)
+    local = np.stack([shape["radius"] * np.cos(tt), shape["radius"] * np.sin(tt), zz])
+    world = np.einsum("ij,jkl->ikl", r, local) + c[:, None, None]
+    ax.plot_surface(world[0], world[1], world[2], color=colour, alpha=0.8, linewidth=0)
+
+
+def link_colour(name):
+    if name.startswith("right_") and any(f in name for f in ("index", "middle", "ring", "thumb", "palm")):
+        return "tab:red"
+    if name.startswith("right_"):
+        return "tab:blue"
+    if name.startswith("left_"):
+        return "0.55"
+    return "0.25"
+
+
+def fig5_9(results, out, written):
+    data = load(results, "table5_3")
+    if data is None or "fig5_9" not in data:
+        return
+    fig_data = data["fig5_9"]
+    links = fig_data["links"]
+    rows = fig_data["planners"]
+    cols = max(len(p["snapshots"]) for p in rows)
+    fig = plt.figure(figsize=(2.9 * cols, 3.4 * len(rows)), dpi=100)
+    for r, p in enumerate(rows):
+        for c, points in enumerate(p["snapshots"]):
+            ax = fig.add_subplot(len(rows), cols, r * cols + c + 1, projection="3d")
+            for shape in fig_data["scene"]:
+                if shape["type"] == "box":
+                    for a, b in box_edges(shape):
+                        ax.plot([a[0], b[0]], [a[1], b[1]], [a[2], b[2]], color="tan", lw=0.6)
+                elif shape["type"] == "cylinder":
+                    draw_cylinder(ax, shape, "tab:green")
+            pts = np.array(points)
+            names = [link["name"] for link in links]
+            # the torso's frame is at the floor: draw the body as a column up to the shoulders' midpoint
+            mounts = [i for i, link in enumerate(links)
+                      if link["parent"] >= 0 and names[int(link["parent"])] == "torso_link"]
+            neck = pts[mounts].mean(axis=0) if mounts else None
+            if neck is not None:
+                torso = pts[names.index("torso_link")]
+                ax.plot([torso[0], neck[0]], [torso[1], neck[1]], [torso[2], neck[2]], color="0.25", lw=3.0)
+            for i, link in enumerate(links):
+                parent = int(link["parent"])
+                if parent < 0:
+                    continue
+                a, b = (neck if i in mounts else pts[parent]), pts[i]
+                ax.plot([a[0], b[0]], [a[1], b[1]], [a[2], b[2]], color=link_colour(link["name"]),
+                        lw=1.0 if "_link" in link["name"] and any(
+                            f in link["name"] for f in ("index", "middle", "ring", "thumb")) else 2.0)
+            # the view: the robot (facing +x) and the shelf from the robot's right side, metres to scale
+            ax.set_xlim(-0.35, 1.15)
+            ax.set_ylim(-0.75, 0.75)
+            ax.set_zlim(0.0, 1.9)
+            ax.set_box_aspect((1.5, 1.5, 1.9))
+            ax.view_init(elev=12, azim=-70)
+            ax.set_xticks([])
+            ax.set_yticks([])
+            ax.set_zticks([])
+            ax.set_title("t = %d/%d" % (c, cols - 1), fontsize=8)
+        h = p.get("human_likeness")
+        hs = "H = %.2f" % h if h is not None else "H = n/a"
+        fig.text(0.005, 1.0 - (r + 0.5) / len(rows), "%s\n%s, length %.1f rad" % (p["label"], hs, p["length"]),
+                 rotation=90, va="center", ha="left", fontsize=8)
+    fig.suptitle("Fig 5.9: chronologically ordered snapshots of the bookshelf grasp paths (run %d; snapshots "
+                 "evenly spaced by joint motion; right arm blue, right hand red)" % int(fig_data["run"]),
+                 fontsize=10)
+    fig.subplots_adjust(left=0.03, right=0.995, top=0.9, bottom=0.01, wspace=0.0, hspace=0.08)
+    save(fig, out, "fig5_9_bookshelf_snapshots.png", written)
+
+
 def main(argv):
     if len(argv) < 2:
         print(__doc__)
@@ -262,7 +364,7 @@ def main(argv):
     out = argv[2] if len(argv) > 2 else results
     os.makedirs(out, exist_ok=True)
     written = []
-    for draw in (fig4_8, fig4_13, fig4_15, table5_3):
+    for draw in (fig4_8, fig4_13, fig4_15, table5_3, fig5_9):
         draw(results, out, written)
     for w in written:
         print("figure: %s" % w)

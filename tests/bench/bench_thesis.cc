@@ -1623,6 +1623,58 @@ std::pair<double, double> FreeHandFractions(const robot::RobotModelPtr& model, c
   return {uniform / 1000.0, boxed / 1000.0};
 }
 
+// Fig 5.9: `count` states evenly spaced by joint motion along `path` (group values over `state`),
+// as the world positions of the robot's link origins (`links`: indices into the model's links).
+void WriteSnapshots(JsonOut& j, const robot::RobotModelPtr& model, const robot::Group& group,
+                    const Eigen::VectorXd& state, const std::vector<Eigen::VectorXd>& path,
+                    const std::vector<int>& links, int count) {
+  robot::Kinematics kin(model);
+  std::vector<double> at = {0.0};  // cumulative Σ|Δq| at each waypoint
+  for (std::size_t k = 1; k < path.size(); ++k)
+    at.push_back(at.back() + (path[k] - path[k - 1]).cwiseAbs().sum());
+  j.Key("snapshots").Open('[');
+  Eigen::VectorXd full = state;
+  for (int i = 0; i < count; ++i) {
+    const double s = count > 1 ? at.back() * i / (count - 1) : 0.0;
+    std::size_t k = 0;
+    while (k + 2 < path.size() && at[k + 1] < s) ++k;
+    const double span = k + 1 < path.size() ? at[k + 1] - at[k] : 0.0;
+    const double t = span > 0 ? std::clamp((s - at[k]) / span, 0.0, 1.0) : 0.0;
+    const Eigen::VectorXd q =
+        k + 1 < path.size() ? Eigen::VectorXd(path[k] + t * (path[k + 1] - path[k])) : path[k];
+    model->SetGroupValues(group, q, full);
+    const std::vector<Eigen::Isometry3d>& poses = kin.ComputeLinkPoses(full);
+    j.Open('[');
+    for (int l : links) j.Vector(poses[static_cast<std::size_t>(l)].translation());
+    j.Close(']');
+  }
+  j.Close(']');
+}
+
+// Fig 5.9: the scene's shapes (boxes, cylinders) in the world frame.
+void WriteSceneShapes(JsonOut& j, const scene::Scene& scene) {
+  j.Key("scene").Open('[');
+  for (const scene::ObjectPtr& o : scene.objects()) {
+    for (const scene::ObjectShape& sh : o->shapes) {
+      const scene::Geometry& g = *sh.geometry;
+      if (g.type != scene::GeometryType::kBox && g.type != scene::GeometryType::kCylinder) continue;
+      const Eigen::Isometry3d pose = o->pose * sh.pose;
+      j.Open('{').Key("object").Str(o->name).Key("type").Str(scene::GeometryTypeName(g.type));
+      j.Key("position").Vector(pose.translation());
+      j.Key("rotation").Open('[');  // rows
+      for (int r = 0; r < 3; ++r) j.Vector(pose.linear().row(r).transpose());
+      j.Close(']');
+      if (g.type == scene::GeometryType::kBox) {
+        j.Key("size").Vector(g.size);
+      } else {
+        j.Key("radius").Number(g.radius).Key("length").Number(g.length);
+      }
+      j.Close('}');
+    }
+  }
+  j.Close(']');
+}
+
 Experiment Table53(Madar& m, const Options& opt, planning::ThreadPool& pool) {
   const Clock::time_point t0 = Clock::now();
   const std::string group_name = "right_hand_arm";
@@ -1721,6 +1773,11 @@ Experiment Table53(Madar& m, const Options& opt, planning::ThreadPool& pool) {
   std::mt19937_64 perm_rng(e.seed);
   std::vector<double> closure;
   int goals_total = 0;
+  // Fig 5.9: the first run in which (a) and (b) both returned a valid path.
+  int fig_run = -1;
+  Eigen::VectorXd fig_start;
+  std::vector<Eigen::VectorXd> fig_paths[2];
+  double fig_h[2] = {kMissing, kMissing};
   for (int run = 0; run < e.runs_per_planner; ++run) {
     const std::uint64_t seed = e.seed + static_cast<std::uint64_t>(run);
     const Clock::time_point ts = Clock::now();
@@ -1756,6 +1813,8 @@ Experiment Table53(Madar& m, const Options& opt, planning::ThreadPool& pool) {
                   Num3(kBookshelfPlanningMargin * 1e3) + " mm.";
       e.findings.push_back(free.str());
     }
+    std::vector<Eigen::VectorXd> run_paths[2];  // Fig 5.9: this run's valid paths of (a) and (b)
+    double run_h[2] = {kMissing, kMissing};
     std::vector<int> derangement = {1, 2, 3, 4};
     do {
       std::shuffle(derangement.begin(), derangement.end(), perm_rng);
@@ -1825,11 +1884,23 @@ Experiment Table53(Madar& m, const Options& opt, planning::ThreadPool& pool) {
         }
         if (JointMotion(hand_path) > 0)
           r[Prop::kHumanLikeness] = synergy::HumanLikeness(h_reference, hand_path);
+        if (c < 2) {
+          run_paths[c] = res.path;
+          run_h[c] = r[Prop::kHumanLikeness];
+        }
       } else if (p.note.empty()) {
         p.note = "first failure (run " + std::to_string(run) + "): " + planning::ToString(res.status) +
                  " — " + res.message;
       }
       p.runs.push_back(r);
+    }
+    if (fig_run < 0 && !run_paths[0].empty() && !run_paths[1].empty()) {
+      fig_run = run;
+      fig_start = b.start;
+      for (int c = 0; c < 2; ++c) {
+        fig_paths[c] = run_paths[c];
+        fig_h[c] = run_h[c];
+      }
     }
   }
   e.findings.push_back("Validation: " + std::to_string(validated) +
@@ -1882,7 +1953,35 @@ Experiment Table53(Madar& m, const Options& opt, planning::ThreadPool& pool) {
       }
       j.Close('}').Close('}');
     }
-    j.Close(']').Close('}').Save(opt.out + "/" + e.name + ".fig.json");
+    j.Close(']');
+    if (fig_run >= 0) {  // Fig 5.9: snapshots of that run's paths of (a) and (b), the shelf, the cylinder
+      std::vector<int> links;  // the robot's links from the base on (not the world and the base slides)
+      for (std::size_t l = 0; l < m.model->links().size(); ++l) {
+        const std::string& n = m.model->links()[l].name;
+        if (n != "world" && n != "base_x_link" && n != "base_y_link") links.push_back(static_cast<int>(l));
+      }
+      j.Key("fig5_9").Open('{').Key("run").Number(fig_run).Key("links").Open('[');
+      for (int l : links) {
+        const robot::Link& link = m.model->links()[static_cast<std::size_t>(l)];
+        const int parent = link.parent_joint < 0
+                               ? -1
+                               : m.model->joints()[static_cast<std::size_t>(link.parent_joint)].parent_link;
+        const auto at = std::find(links.begin(), links.end(), parent);
+        j.Open('{').Key("name").Str(link.name);
+        j.Key("parent").Number(at == links.end() ? -1.0 : static_cast<double>(at - links.begin())).Close('}');
+      }
+      j.Close(']').Key("planners").Open('[');
+      for (int c = 0; c < 2; ++c) {
+        j.Open('{').Key("label").Str(e.planners[static_cast<std::size_t>(c)].label);
+        j.Key("human_likeness").Number(fig_h[c]).Key("length").Number(JointMotion(fig_paths[c]));
+        WriteSnapshots(j, m.model, group, fig_start, fig_paths[c], links, 6);
+        j.Close('}');
+      }
+      j.Close(']');
+      WriteSceneShapes(j, *shelf_scene);
+      j.Close('}');
+    }
+    j.Close('}').Save(opt.out + "/" + e.name + ".fig.json");
   }
   e.total_seconds = Since(t0);
   return e;

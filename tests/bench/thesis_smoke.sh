@@ -34,3 +34,19 @@ assert experiments == 6, experiments
 assert configs == 11, configs
 assert runs == 20 and timed == 20, (runs, timed)
 PY
+# The figure data of Table 5.3 is JSON; its Fig 5.9 snapshots (when (a) and (b) both solved a run)
+# hold every listed link in each snapshot, and the link tree's parents are listed links.
+/usr/bin/python3 - "$out/table5_3.fig.json" <<'PY'
+import json, sys
+data = json.load(open(sys.argv[1]))
+assert len(data["planners"]) == 4, len(data["planners"])
+fig = data.get("fig5_9")
+if fig is not None:
+    links = fig["links"]
+    assert all(-1 <= l["parent"] < len(links) for l in links)
+    assert len(fig["planners"]) == 2
+    for p in fig["planners"]:
+        assert len(p["snapshots"]) == 6 and all(len(s) == len(links) for s in p["snapshots"])
+    assert any(s["type"] == "cylinder" for s in fig["scene"]) and any(s["type"] == "box" for s in fig["scene"])
+print("table5_3.fig.json:", "Fig 5.9 snapshots" if fig is not None else "no run solved by both (a) and (b)")
+PY
