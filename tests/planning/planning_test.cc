@@ -494,7 +494,9 @@ TEST_F(BlockedLine, TimeSlicedRaceLetsAnEasyQueryWinOnOneWorker) {
   const InstanceReport& hard = r.instances[0];
   EXPECT_FALSE(hard.solved);
   EXPECT_TRUE(hard.stopped);
-  EXPECT_GT(hard.iterations, 0);  // it searched, in slices, before the easy query won
+  // It had its slices before the easy query won (time, not iterations: on a loaded machine a
+  // 5 ms slice can end before its first iteration).
+  EXPECT_GT(hard.search_seconds, 0.0);
   ExpectValidPath(world_, r.path, HomeArms(), easy);
 }
 
