@@ -4,7 +4,7 @@
 // configurations that are collision-free in the task's world (grasped objects attached, the
 // table), the branch filter changes only the branch, the fast paths of the sampling and of the
 // query procedure select exactly what their plain baselines (reference_queries.h) select, and a
-// Table 4.2 plan with the task's own synergies (Pouring, Assembly) solves deterministically.
+// Table 4.2 plan with the task's own synergies (Pouring, Assembly, Box) solves deterministically.
 
 #include <gtest/gtest.h>
 
@@ -253,9 +253,9 @@ TEST(TaskQueries, BranchFilterOnlyChangesTheBranch) {
 
 // A Table 4.2 plan with the task's own synergies (ZOS-RRTConnect in B_k of the task's model, the
 // queries selected as in the experiment: N_c = 100 draws, n_c = 10 closest to B_k) solves, in
-// deterministic mode twice with the same path, and the path is collision-free. Assembly: its
-// demonstrations and the task sets share one IK branch family of MADAR's arms (docs/tasks.md, the
-// elbow swivel), so start and goal are connected inside B_k.
+// deterministic mode twice with the same path, and the path is collision-free. Assembly and Box:
+// their demonstrations and the task sets share one IK branch family of MADAR's arms (docs/tasks.md,
+// the elbow swivel; Box also its MADAR task geometry), so start and goal are connected inside B_k.
 class TaskPlan : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(TaskPlan, OwnSynergiesSolveDeterministically) {
@@ -303,7 +303,7 @@ TEST_P(TaskPlan, OwnSynergiesSolveDeterministically) {
   EXPECT_TRUE(among(a.path.back(), sets.goal));
 }
 
-INSTANTIATE_TEST_SUITE_P(Table42, TaskPlan, ::testing::Values("pouring", "assembly"));
+INSTANTIATE_TEST_SUITE_P(Table42, TaskPlan, ::testing::Values("pouring", "assembly", "box"));
 
 }  // namespace
 }  // namespace synergos::bench
