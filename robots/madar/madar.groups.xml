@@ -78,6 +78,12 @@
     <group name="right_arm"/>
     <group name="right_hand"/>
   </group>
+  <!-- The base and both arms: the approach planner's group (thesis Section 5.1.3: base x, y and the
+       upper body, whose yaw is the base's). -->
+  <group name="mobile_upper_body">
+    <group name="base"/>
+    <group name="arms"/>
+  </group>
   <group name="whole_body">
     <group name="base"/>
     <group name="left_arm"/>

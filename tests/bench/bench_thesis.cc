@@ -1399,31 +1399,14 @@ Experiment Table410Case(Madar& m, const Options& opt, planning::ThreadPool& pool
 
 // ---- Table 5.1: the approach planner against RRT-Connect ---------------------------------------
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw NotFound(path + ": cannot be read");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 constexpr const char* kMobileGroup = "mobile_upper_body";
 
 Experiment Table51(const Options& opt, planning::ThreadPool& pool) {
   const Clock::time_point t0 = Clock::now();
-  // The approach planner plans base x, y and the upper body in one group. MADAR's groups file has
-  // none (whole_body adds the hands); the description is pinned by the models' hash, so the group
-  // (base + arms) is added to the groups text in memory only, as the chapter 5 tests do.
+  // The approach planner plans base x, y and the upper body in one group: `mobile_upper_body` of
+  // MADAR's groups file (base + arms; whole_body adds the hands).
   const std::string dir = opt.robots + "/madar";
-  std::string groups = ReadText(dir + "/madar.groups.xml");
-  const std::string anchor = "<group name=\"whole_body\">";
-  const std::size_t at = groups.find(anchor);
-  if (at == std::string::npos)
-    throw FailedPrecondition("madar.groups.xml: no whole_body group to insert before");
-  groups.insert(at, std::string("<group name=\"") + kMobileGroup +
-                        "\"><group name=\"base\"/><group name=\"arms\"/></group>\n  ");
-  const robot::RobotModelPtr model =
-      robot::RobotModel::FromStrings(ReadText(dir + "/madar.urdf"), groups, dir);
+  const robot::RobotModelPtr model = robot::RobotModel::Load(dir + "/madar.urdf", dir + "/madar.groups.xml");
   const robot::Group& group = model->FindGroup(kMobileGroup);
   const synergy::SynergyModel approach = synergy::LoadModel(dir + "/models/approach.synm");
   if (!approach.sector_tree) throw FailedPrecondition("approach.synm has no sector tree");
@@ -1449,8 +1432,8 @@ Experiment Table51(const Options& opt, planning::ThreadPool& pool) {
       "Task `approach`: per run one draw of the 216-point start grid (ρ, φ, θ_t, ψ, cylinder heights), the "
       "robot standing there with its arms at home; the goal: the base in front of the table (the goal set's "
       "ranges) with both flanges at the pre-grasp poses of the two cylinders (closed-form IK), the cylinders "
-      "placed in the scene. Group `mobile_upper_body` (base x, y, yaw + arms, 15 coordinates; added to the "
-      "groups text in memory). The approach planner follows the sector tree of approach.synm (" +
+      "placed in the scene. Group `mobile_upper_body` (base x, y, yaw + arms, 15 coordinates, of the groups "
+      "file). The approach planner follows the sector tree of approach.synm (" +
       std::to_string(sectors->num_leaves()) +
       " sectors), table frame (0.8, 0, 0); RRTConnect plans in "
       "the same group with the same checker. 2 racing instances, ε = 1 rad, base step 0.3 m. Length: "

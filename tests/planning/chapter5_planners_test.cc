@@ -6,9 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <random>
-#include <sstream>
 #include <thread>
 
 #include "core/collision/collision_checker.h"
@@ -31,14 +29,7 @@ namespace synergos::planning {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr const char* kMobile = "mobile_upper_body";  // base (x, y, yaw) + arms, added for the tests
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+constexpr const char* kMobile = "mobile_upper_body";  // base (x, y, yaw) + arms (madar.groups.xml)
 
 std::shared_ptr<const synergy::SynergyBox> BoxOf(const Eigen::MatrixXd& samples, double beta = 0.05) {
   const auto basis = synergy::ComputeBasis(
@@ -53,11 +44,7 @@ class Chapter5Test : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     const std::string dir = std::string(SYNERGOS_TEST_ROBOTS_DIR) + "/madar";
-    std::string groups = ReadFile(dir + "/madar.groups.xml");
-    const std::string anchor = "<group name=\"whole_body\">";
-    groups.insert(groups.find(anchor), std::string("<group name=\"") + kMobile +
-                                           "\"><group name=\"base\"/><group name=\"arms\"/></group>\n  ");
-    model_ = robot::RobotModel::FromStrings(ReadFile(dir + "/madar.urdf"), groups, dir);
+    model_ = robot::RobotModel::Load(dir + "/madar.urdf", dir + "/madar.groups.xml");
     pool_ = new ThreadPool(2);
     table_world_ = collision::CollisionWorld::Build(model_, scene::Scene::Load(dir + "/scenes/table.json"));
     empty_world_ = collision::CollisionWorld::Build(model_, scene::Scene::Empty());
