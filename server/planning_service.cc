@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -21,6 +22,7 @@
 #include "core/trajectory/sampling.h"
 #include "core/trajectory/trajectory.h"
 #include "core/trajectory/validate.h"
+#include "server/chapter5_plans.h"
 #include "server/convert.h"
 #include "server/goals.h"
 #include "server/model_selection.h"
@@ -101,6 +103,7 @@ struct SetBuilder {
   std::vector<Eigen::VectorXd> out;  // group order
   int requested = 0;                 // entries the request gave
   std::string unreachable;           // first reason an entry gave nothing
+  std::vector<int> grasp_of;         // per entry of `out` from AddGrasps: its grasp's index, else -1
 
   void AddFull(const std::vector<Eigen::VectorXd>& states) {
     for (const Eigen::VectorXd& s : states) out.push_back(robot->GetGroupValues(group, s));
@@ -166,6 +169,8 @@ struct SetBuilder {
           }
         }
         AddFull(solved);
+        grasp_of.resize(out.size() - solved.size(), -1);
+        grasp_of.resize(out.size(), i);
       }
     }
   }
@@ -198,6 +203,7 @@ struct PreparedPlan {
   collision::CollisionWorldPtr world;  // the scene version's, or one under the request's padding
   std::shared_ptr<collision::AllowedCollisions> allowed;  // null: every contact counts
   std::string empty_goal_reason;  // set: the goal set is empty, the answer is UNREACHABLE
+  std::optional<HandArmPlan> hand_arm;  // planner "hand_arm": what the result reports
   double prepare_seconds = 0.0;
   // Time parameterisation of the path (TOTG), when wanted.
   bool time_parameterise = true;
@@ -351,8 +357,8 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
   }
 
   // ---- the goal set (and the start set of the query procedure) ----
-  SetBuilder goal{model, group, *p.scene->scene(), start, GroupArms(robot, group), {}, 0, {}};
-  SetBuilder start_set{model, group, *p.scene->scene(), start, goal.arms, {}, 0, {}};
+  SetBuilder goal{model, group, *p.scene->scene(), start, GroupArms(robot, group), {}, 0, {}, {}};
+  SetBuilder start_set{model, group, *p.scene->scene(), start, goal.arms, {}, 0, {}, {}};
   std::string task_name;
   const v1::PlanGoal& g = r.goal();
   switch (g.goal_case()) {
@@ -438,7 +444,11 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
   // ---- the synergy model ----
   const std::string planner = Lower(r.planner());
   const std::string model_name = r.model();
-  if (model_name == "none") {
+  const bool approach = planner == planning::kApproach;
+  if (approach) {
+    // The sector tree's model spans the upper body, not the planning group: no B_k of the group.
+    p.model = PrepareApproach(*state.models, robot, group, *p.scene->scene(), r, q);
+  } else if (model_name == "none") {
     // no synergies
   } else if (model_name.empty() || model_name == "auto") {
     std::vector<Eigen::VectorXd> samples = start_set.out.empty()
@@ -461,7 +471,8 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
                                          group.name + "'");
     }
   }
-  if (p.model && p.model->box) q.box = std::make_shared<const synergy::SynergyBox>(*p.model->box);
+  if (p.model && p.model->box && !approach)
+    q.box = std::make_shared<const synergy::SynergyBox>(*p.model->box);
   // Post-processing: core/planning's shortcutting, keeping the path in B_k when there is a box.
   q.shortcut.enabled = r.has_simplify() ? r.simplify() : true;
   q.params.try_direct_motion = r.has_try_direct_motion() ? r.try_direct_motion() : true;
@@ -475,7 +486,7 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
     throw NotFound("planner: unknown planner '" + r.planner() + "'; expected one of " +
                    planning::PlannerIdList() + " (or \"auto\")");
   }
-  if (p.model && !p.model->box && !planning::NeedsSynergyTree(q.planner)) {
+  if (p.model && !p.model->box && !planning::NeedsSynergyTree(q.planner) && !approach) {
     throw InvalidArgument("model", "model '" + p.model->name + "' has no zero-order synergies (no B_k)");
   }
   if (planning::NeedsSynergyTree(q.planner)) {
@@ -491,6 +502,8 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
     q.synergy_tree = p.model->tree;
   }
   if (p.allowed) q.allowed_collisions = p.allowed;
+  if (q.planner == planning::kHandArm)
+    p.hand_arm = PrepareHandArm(*state.models, robot, group, r, goal.grasp_of, q);
   if (q.planner == planning::kZosRrtConnect && !p.model) {
     throw FailedPrecondition("model: planner 'zos_rrtconnect' plans in B_k and needs a synergy model of group '" +
                              group.name + "'; " +
@@ -501,8 +514,8 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
   return p;
 }
 
-void FillResult(const robot::RobotModel& robot, const PreparedPlan& p, const planning::PlanningResult& res,
-                double total_seconds, v1::PlanResult* out) {
+void FillResult(const robot::RobotModel& robot, const PreparedPlan& p, const v1::PlanRequest& request,
+                const planning::PlanningResult& res, double total_seconds, v1::PlanResult* out) {
   const robot::Group& group = robot.FindGroup(p.request.group);
   auto* status = out->mutable_status();
   switch (res.status) {
@@ -560,6 +573,7 @@ void FillResult(const robot::RobotModel& robot, const PreparedPlan& p, const pla
   out->set_winning_instance(res.winning_instance);
   out->set_direct_motion(res.direct_motion);
   out->set_planner(p.request.planner);
+  if (p.hand_arm) FillHandArmResult(*p.hand_arm, p.request, res.path, request, out->mutable_hand_arm());
   for (const RankedModel& c : p.choices) {
     auto* mc = out->add_model_choices();
     mc->set_model(c.entry->name);
@@ -624,7 +638,7 @@ void RunPlan(ServerState& state, Call& call, const v1::PlanRequest& r, v1::PlanR
     none.status = planning::PlanningStatus::kInvalidGoal;
     none.message = p.empty_goal_reason;
     none.seed = p.request.seed.value_or(0);
-    FillResult(robot, p, none, Seconds(t0, Clock::now()), out);
+    FillResult(robot, p, r, none, Seconds(t0, Clock::now()), out);
     return;
   }
   const double left = call.token.has_deadline() ? Seconds(Clock::now(), call.token.deadline()) - kResponseReserve : 1e6;
@@ -652,7 +666,7 @@ void RunPlan(ServerState& state, Call& call, const v1::PlanRequest& r, v1::PlanR
     if (hook) hook(v1::PlanEvent::Progress::TIME_PARAMETERISING, 0);
     refused = TimeParameterise(robot, p, res.path, out);
   }
-  FillResult(robot, p, res, Seconds(t0, Clock::now()), out);
+  FillResult(robot, p, r, res, Seconds(t0, Clock::now()), out);
   if (!refused.empty()) {
     out->mutable_status()->set_code(v1::Status::INVALID_PATH);
     out->mutable_status()->set_reason(refused);

@@ -47,6 +47,12 @@ struct PlanArgs {
   bool print_path = false;
   bool print_trajectory = false;
   std::string save;
+  // Planner "approach" (PlanRequest.approach) and "hand_arm" (PlanRequest.hand_arm).
+  std::string table_frame;
+  double base_step = 0.0;
+  double upper_body_step = 0.0;
+  std::string pregrasp_model;
+  std::vector<std::string> family_models;
 };
 
 v1::PlanRequest BuildRequest(Session& s, const PlanArgs& a) {
@@ -116,6 +122,14 @@ v1::PlanRequest BuildRequest(Session& s, const PlanArgs& a) {
   if (a.no_timing) req.set_time_parameterise(false);
   if (a.no_direct) req.set_try_direct_motion(false);
   if (a.rate_hz > 0) req.set_trajectory_rate_hz(a.rate_hz);
+  if (!a.table_frame.empty()) req.mutable_approach()->set_table_frame(a.table_frame);
+  if (a.base_step > 0) req.mutable_approach()->set_base_step_m(a.base_step);
+  if (a.upper_body_step > 0) req.mutable_approach()->set_upper_body_step_rad(a.upper_body_step);
+  if (!a.pregrasp_model.empty()) req.mutable_hand_arm()->set_pregrasp_model(a.pregrasp_model);
+  if (!a.family_models.empty()) {
+    req.mutable_hand_arm()->clear_family_models();
+    for (const auto& m : a.family_models) req.mutable_hand_arm()->add_family_models(m);
+  }
   return req;
 }
 
@@ -162,6 +176,18 @@ void PrintResult(const v1::PlanResult& r, bool print_path, bool print_trajectory
                    : r.winning_instance() >= 0 ? " (instance " + std::to_string(r.winning_instance()) + " won)"
                                                : ""));
   Line("scene version", std::to_string(r.scene_version()));
+  if (r.has_hand_arm()) {
+    const auto& h = r.hand_arm();
+    std::vector<std::string> families;
+    for (int f = 0; f < h.family_models_size(); ++f)
+      families.push_back(std::to_string(f + 1) + " " + h.family_models(f));
+    Line("grasp", (h.grasp_index() < 0 ? std::string("none reached")
+                                       : "grasps[" + std::to_string(h.grasp_index()) + "]" +
+                                             (h.grasp_name().empty() ? "" : " '" + h.grasp_name() + "'") +
+                                             ", family " + std::to_string(h.family())) +
+                      " (" + std::to_string(h.num_goal_configurations()) + " goal configurations)");
+    Line("hand boxes", "pre-grasp " + h.pregrasp_model() + "; families " + Join(families, ", "));
+  }
   if (print_path && t.points_size() > 0) {
     std::vector<std::string> names(t.joint_names().begin(), t.joint_names().end());
     std::cout << "joints: " << Join(names, " ") << "\n";
@@ -299,6 +325,17 @@ void AddPlanCommand(CLI::App& app, Commands& cmds) {
   p->add_flag("--path", a->print_path, "print every waypoint of the path");
   p->add_flag("--trajectory", a->print_trajectory,
               "print every point of the timed trajectory (time, positions, velocities)");
+  p->add_option("--table-frame", a->table_frame,
+                "planner approach: scene frame or object of the sector tree's table frame (default table)");
+  p->add_option("--base-step", a->base_step,
+                "planner approach: largest base step ε_χ, m, (0, 10] (default 0.3)");
+  p->add_option("--upper-body-step", a->upper_body_step,
+                "planner approach: largest upper-body step ε_θ, rad, [0.01, 10] (default the range, 1)");
+  p->add_option("--pregrasp-model", a->pregrasp_model,
+                "planner hand_arm: pre-grasp model, a name, auto (default: grasp_pregrasp) or none");
+  p->add_option(
+      "--family-model", a->family_models,
+      "planner hand_arm: model of grasp family 1, 2, ... in order (repeatable; auto: grasp_family<f>, none)");
   p->add_option("--save", a->save, "also write the PlanResponse as JSON to this file (input of `evaluate --path`)");
   p->footer(
       "Examples:\n"
@@ -308,6 +345,10 @@ void AddPlanCommand(CLI::App& app, Commands& cmds) {
       "  synergos plan --request demo_plan.json --seed 11 --json > plan.json\n"
       "  synergos plan --group left_arm --goal-pose left_palm_link=0.5,0.3,1.0,0,1,0,0 --model none "
       "--planner rrtconnect\n"
+      "  synergos plan --group mobile_upper_body --start base_x_joint=-1,base_y_joint=0.3 --goal home "
+      "--planner approach --model approach --base-step 0.3\n"
+      "  synergos plan --request grasp_plan.json --planner hand_arm --family-model grasp_family1 "
+      "--family-model none   (goal.grasps in the file, each grasp with its family)\n"
       "Named states (home, ready, ...) are fetched with Robot.GetNamedState; the goal takes the group's "
       "values.\n"
       "An unknown --planner is refused by the server with the list of planner ids.");

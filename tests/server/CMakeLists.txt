@@ -63,3 +63,18 @@ target_compile_definitions(security_test PRIVATE
 add_dependencies(security_test synergosd synergos)
 add_test(NAME server_security COMMAND security_test)
 set_tests_properties(server_security PROPERTIES LABELS integration TIMEOUT 180)
+
+# The chapter 5 planners (approach, hand_arm) through the Plan API: two servers (bookshelf and table
+# scenes) with the shipped models; the bookshelf grasps built as Table 5.3 builds them.
+add_executable(chapter5_api_test chapter5_api_test.cc)
+target_link_libraries(chapter5_api_test PRIVATE synergos::proto_api synergos_test_health synergos::robot
+                                                synergos::planning synergos::scene synergos::tasks synergos::mapping
+                                                synergos::demo_generator ${OMPL_LIBRARIES} GTest::gtest
+                                                GTest::gtest_main)
+target_include_directories(chapter5_api_test SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_compile_definitions(chapter5_api_test PRIVATE
+  SYNERGOSD_PATH="$<TARGET_FILE:synergosd>"
+  SYNERGOS_TEST_ROBOTS_DIR="${SYNERGOS_ROBOTS_DIR}")
+add_dependencies(chapter5_api_test synergosd)
+add_test(NAME chapter5_api_test COMMAND chapter5_api_test)
+set_tests_properties(chapter5_api_test PROPERTIES LABELS integration TIMEOUT 180)
