@@ -16,6 +16,7 @@ add_library(synergos_server STATIC
   synergies_service.cc
   evaluation_service.cc
   goals.cc
+  task_objects.cc
   model_selection.cc
   planning_service.cc
   recordings.cc

@@ -191,4 +191,45 @@ int FindLink(const robot::RobotModel& robot, const std::string& name, const std:
   }
 }
 
+void ObjectToProto(const scene::Object& o, bool summary, v1::CollisionObject* out) {
+  out->set_name(o.name);
+  PoseToProto(o.pose, out->mutable_pose());
+  for (const scene::ObjectShape& s : o.shapes) {
+    v1::ObjectShape* os = out->add_shapes();
+    PoseToProto(s.pose, os->mutable_pose());
+    const scene::Geometry& g = *s.geometry;
+    v1::Geometry* pg = os->mutable_geometry();
+    switch (g.type) {
+      case scene::GeometryType::kBox: VectorToProto(g.size, pg->mutable_box()->mutable_size()); break;
+      case scene::GeometryType::kSphere: pg->mutable_sphere()->set_radius(g.radius); break;
+      case scene::GeometryType::kCylinder:
+        pg->mutable_cylinder()->set_radius(g.radius);
+        pg->mutable_cylinder()->set_length(g.length);
+        break;
+      case scene::GeometryType::kCapsule:
+        pg->mutable_capsule()->set_radius(g.radius);
+        pg->mutable_capsule()->set_length(g.length);
+        break;
+      case scene::GeometryType::kMesh: {
+        v1::Geometry::Mesh* m = pg->mutable_mesh();
+        if (!summary && g.mesh) {
+          for (const Eigen::Vector3d& v : g.mesh->vertices) {
+            m->add_vertices(v.x());
+            m->add_vertices(v.y());
+            m->add_vertices(v.z());
+          }
+          for (const Eigen::Vector3i& t : g.mesh->triangles) {
+            for (int k = 0; k < 3; ++k) m->add_triangles(static_cast<std::uint32_t>(t[k]));
+          }
+        }
+        break;
+      }
+      case scene::GeometryType::kOctree:
+        pg->mutable_octree()->set_resolution(g.octree ? g.octree->resolution() : 0.0);
+        pg->mutable_octree()->set_num_occupied(g.octree ? g.octree->NumOccupied() : 0);
+        break;
+    }
+  }
+}
+
 }  // namespace synergos::server

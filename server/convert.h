@@ -9,7 +9,9 @@
 #include <vector>
 
 #include "core/robot/robot_model.h"
+#include "core/scene/scene.h"
 #include "synergos/v1/common.pb.h"
+#include "synergos/v1/scene.pb.h"
 
 namespace synergos::server {
 
@@ -54,6 +56,10 @@ double FiniteValue(double v, const std::string& field);
 /// A number given as text (string-valued options): the whole text must be one finite number.
 /// @throws InvalidArgument naming `field` otherwise.
 double ParseNumber(const std::string& text, const std::string& field);
+
+/// A scene object as a message (`frame` left empty). `summary`: mesh shapes without their vertices
+/// and triangles.
+void ObjectToProto(const scene::Object& o, bool summary, v1::CollisionObject* out);
 
 /// True when `link` is `ancestor` or moves with it (lies below it in the kinematic tree).
 bool IsCarriedBy(const robot::RobotModel& robot, int link, int ancestor);

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -26,6 +27,7 @@
 #include "server/model_selection.h"
 #include "server/services.h"
 #include "server/stream_writer.h"
+#include "server/task_objects.h"
 
 namespace synergos::server {
 namespace {
@@ -197,6 +199,7 @@ struct PreparedPlan {
   SceneVersionPtr scene;
   collision::CollisionWorldPtr world;  // the scene version's, or one under the request's padding
   std::shared_ptr<collision::AllowedCollisions> allowed;  // null: every contact counts
+  std::vector<CarriedObject> carried;  // a task goal's carried objects, attached in `world`
   std::string empty_goal_reason;  // set: the goal set is empty, the answer is UNREACHABLE
   double prepare_seconds = 0.0;
   // Time parameterisation of the path (TOTG), when wanted.
@@ -215,31 +218,6 @@ std::vector<int> HandBodies(const collision::CollisionWorld& world, const std::s
     if (body >= 0 && std::find(bodies.begin(), bodies.end(), body) == bodies.end()) bodies.push_back(body);
   }
   return bodies;
-}
-
-// A task grasps objects: contact between each grasping hand and its object is allowed for the plan
-// (the grasp configurations touch the objects). Objects the scene does not hold are skipped.
-// Returns the pairs allowed, as "hand:object".
-std::vector<std::string> AllowTaskGrasps(const tasks::Task& task, const scene::Scene& scene,
-                                         collision::AllowedCollisions& allowed) {
-  std::vector<std::string> pairs;
-  const collision::CollisionWorld& world = allowed.world();
-  for (const tasks::ConstraintSet* set : {&task.start, &task.goal}) {
-    for (tasks::Hand hand : {tasks::Hand::kLeft, tasks::Hand::kRight}) {
-      const tasks::HandRequirement& req = set->hand(hand);
-      if (req.kind != tasks::HandRequirement::Kind::kGrasp) continue;
-      for (const std::string& name : req.grasps) {
-        const tasks::Grasp* grasp = task.FindGrasp(name);
-        if (grasp == nullptr || !scene.FindObject(grasp->object)) continue;
-        const std::string pair = std::string(tasks::HandName(hand)) + ":" + grasp->object;
-        if (std::find(pairs.begin(), pairs.end(), pair) != pairs.end()) continue;
-        pairs.push_back(pair);
-        for (int body : HandBodies(world, tasks::HandName(hand)))
-          allowed.Allow(world.body(body).name, grasp->object);
-      }
-    }
-  }
-  return pairs;
 }
 
 collision::CollisionParams PaddingFromProto(const v1::Padding& padding, const std::string& field) {
@@ -277,9 +255,33 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
                              std::to_string(r.expected_scene_version()) + ", the current version is " +
                              std::to_string(p.scene->version()));
   }
-  // This plan's padding and allowed contacts; the scene version itself is not changed.
-  p.world = r.has_padding() ? p.scene->WorldWithPadding(PaddingFromProto(r.padding(), "padding"))
-                            : p.scene->World();
+  // This plan's padding, carried objects and allowed contacts; the scene version itself is not
+  // changed.
+  const collision::CollisionParams padding =
+      r.has_padding() ? PaddingFromProto(r.padding(), "padding") : p.scene->padding();
+  std::optional<tasks::Task> task;
+  TaskObjects task_objects;
+  if (r.goal().goal_case() == v1::PlanGoal::kTask) {
+    // A task goal plans in the scene with the objects its hands carry attached (docs/server.md,
+    // "Task goals"): a world derived from the version, shared by the calls of the same task.
+    const v1::TaskGoal& tg = r.goal().task();
+    if (tg.task().empty()) throw InvalidArgument("goal.task.task", "required: a task name");
+    task = LoadNamedTask(state.robots_dir, robot.name(), tg.task(), "goal.task.task");
+    if (!tg.parameters().empty()) {
+      throw InvalidArgument("goal.task.parameters", "task '" + tg.task() + "' is sampled over its own parameter "
+                                                    "ranges; fixing parameters is not supported by this server version");
+    }
+    const std::map<std::string, std::string> bindings(tg.scene_objects().begin(), tg.scene_objects().end());
+    task_objects = PlanTaskObjects(robot, *task, *p.scene->scene(), bindings, "goal.task");
+    p.carried = task_objects.carried;
+  }
+  if (!task_objects.changes.empty()) {
+    p.world = p.scene->DerivedWorld(task_objects.key, padding, [&](const scene::Scene& s) {
+      return s.Apply(task_objects.changes);
+    });
+  } else {
+    p.world = r.has_padding() ? p.scene->WorldWithPadding(padding) : p.scene->World();
+  }
   auto allowed = [&p]() -> collision::AllowedCollisions& {
     if (!p.allowed) p.allowed = std::make_shared<collision::AllowedCollisions>(*p.world);
     return *p.allowed;
@@ -391,13 +393,10 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
     }
     case v1::PlanGoal::kTask: {
       task_name = g.task().task();
-      if (task_name.empty()) throw InvalidArgument("goal.task.task", "required: a task name");
-      const tasks::Task task = LoadNamedTask(state.robots_dir, robot.name(), task_name, "goal.task.task");
-      // The task's grasps touch their objects: each grasping hand may touch its object.
-      AllowTaskGrasps(task, *p.scene->scene(), allowed());
-      if (!g.task().parameters().empty()) {
-        throw InvalidArgument("goal.task.parameters", "task '" + task_name + "' is sampled over its own parameter "
-                                                      "ranges; fixing parameters is not supported by this server version");
+      // A hand reaching for an object (a grasp in the goal set only) may touch it; the carried
+      // objects' contacts with their hands are allowed by the attachment.
+      for (const auto& [side, object] : task_objects.targets) {
+        for (int body : HandBodies(*p.world, side)) allowed().Allow(p.world->body(body).name, object);
       }
       // A named model with B_k for this group: each draw takes the collision-free IK branch combination
       // nearest to the model's mean, the human-like branch of its demonstrations, as the thesis's
@@ -418,7 +417,7 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
           accept = [&](const Eigen::VectorXd& full) { return task_checker->IsValid(robot.GetGroupValues(group, full)); };
         }
       }
-      const TaskSets sets = SampleTaskSets(model, group, task, start, q.params.query.num_sampled_queries,
+      const TaskSets sets = SampleTaskSets(model, group, *task, start, q.params.query.num_sampled_queries,
                                            r.seed() != 0 ? r.seed() : 1, accept ? &reference : nullptr, accept);
       start_set.out = sets.start;
       goal.out = sets.goal;
@@ -560,6 +559,18 @@ void FillResult(const robot::RobotModel& robot, const PreparedPlan& p, const pla
   out->set_winning_instance(res.winning_instance);
   out->set_direct_motion(res.direct_motion);
   out->set_planner(p.request.planner);
+  for (const CarriedObject& c : p.carried) {
+    v1::CarriedObject* co = out->add_carried_objects();
+    co->set_object(c.object);
+    co->set_scene_object(c.scene_object);
+    co->set_geometry_source(c.geometry_source);
+    co->set_hand(c.hand);
+    co->set_grasp(c.grasp);
+    v1::AttachedObject* a = co->mutable_attached();
+    ObjectToProto(*c.attached->object, false, a->mutable_object());
+    a->set_link(c.attached->link);
+    for (const std::string& t : c.attached->touch_links) a->add_touch_links(t);
+  }
   for (const RankedModel& c : p.choices) {
     auto* mc = out->add_model_choices();
     mc->set_model(c.entry->name);

@@ -31,6 +31,25 @@ collision::CollisionWorldPtr SceneVersion::WorldWithPadding(const collision::Col
   return padded_.back();
 }
 
+collision::CollisionWorldPtr SceneVersion::DerivedWorld(
+    const std::string& key, const collision::CollisionParams& padding,
+    const std::function<scene::ScenePtr(const scene::Scene&)>& derive) const {
+  std::lock_guard<std::mutex> lock(world_mutex_);
+  for (auto it = derived_.begin(); it != derived_.end(); ++it) {
+    // A world has one padding: it is part of the key.
+    if (it->key == key && it->padding.planning_margin == padding.planning_margin &&
+        it->padding.validation_margin == padding.validation_margin) {
+      Derived hit = *it;
+      derived_.erase(it);
+      derived_.push_back(hit);
+      return hit.world;
+    }
+  }
+  derived_.push_back({key, padding, collision::CollisionWorld::Build(robot_, derive(*scene_), padding)});
+  if (derived_.size() > kDerivedWorlds) derived_.pop_front();
+  return derived_.back().world;
+}
+
 SceneRegistry::SceneRegistry(robot::RobotModelPtr robot, scene::ScenePtr initial,
                              collision::CollisionParams padding, std::size_t history)
     : robot_(std::move(robot)), history_(history < 1 ? 1 : history) {

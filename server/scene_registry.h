@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "core/collision/collision_world.h"
@@ -34,6 +35,15 @@ class SceneVersion {
   /// @throws as CollisionWorld::Build.
   collision::CollisionWorldPtr WorldWithPadding(const collision::CollisionParams& padding) const;
   static constexpr std::size_t kPaddedWorlds = 4;
+  /// A collision world of a scene derived from this version for one call (a task plan's carried
+  /// objects, docs/server.md "Task goals"): `derive` makes the scene from this version's (it is never
+  /// published: version, objects and padding of this version stay), built under `padding`. `key`
+  /// names what `derive` does, so that calls deriving the same share the world; the last
+  /// kDerivedWorlds are kept.
+  /// @throws whatever `derive` throws; as CollisionWorld::Build.
+  collision::CollisionWorldPtr DerivedWorld(const std::string& key, const collision::CollisionParams& padding,
+                                            const std::function<scene::ScenePtr(const scene::Scene&)>& derive) const;
+  static constexpr std::size_t kDerivedWorlds = 4;
 
  private:
   robot::RobotModelPtr robot_;
@@ -42,6 +52,12 @@ class SceneVersion {
   mutable std::mutex world_mutex_;
   mutable collision::CollisionWorldPtr world_;
   mutable std::deque<collision::CollisionWorldPtr> padded_;  // most recent last; guarded by world_mutex_
+  struct Derived {
+    std::string key;
+    collision::CollisionParams padding;
+    collision::CollisionWorldPtr world;
+  };
+  mutable std::deque<Derived> derived_;  // most recent last; guarded by world_mutex_
 };
 
 using SceneVersionPtr = std::shared_ptr<const SceneVersion>;

@@ -26,6 +26,7 @@ struct PlanArgs {
   double orientation_tolerance = 0.0;
   std::string task;
   std::vector<std::string> task_params;
+  std::vector<std::string> task_objects;
   std::string planner;
   std::vector<std::string> planner_params;
   std::string model;
@@ -87,6 +88,15 @@ v1::PlanRequest BuildRequest(Session& s, const PlanArgs& a) {
     for (const auto& p : a.task_params) {
       auto [k, v] = ParseKeyValue(p, "--task-param");
       (*t->mutable_parameters())[k] = v;
+    }
+  }
+  if (!a.task_objects.empty()) {
+    if (req.goal().goal_case() != v1::PlanGoal::kTask) {
+      throw UsageError("--task-object: needs a task goal (--task NAME, or a \"task\" goal in --request)");
+    }
+    for (const auto& p : a.task_objects) {
+      auto [k, v] = ParseKeyValue(p, "--task-object");
+      (*req.mutable_goal()->mutable_task()->mutable_scene_objects())[k] = v;
     }
   }
   if (!a.planner.empty()) req.set_planner(a.planner);
@@ -162,6 +172,14 @@ void PrintResult(const v1::PlanResult& r, bool print_path, bool print_trajectory
                    : r.winning_instance() >= 0 ? " (instance " + std::to_string(r.winning_instance()) + " won)"
                                                : ""));
   Line("scene version", std::to_string(r.scene_version()));
+  for (const auto& c : r.carried_objects()) {
+    // What the plan's world held besides the scene version: the object in the hand.
+    Line("carried", c.object() + " in the " + c.hand() + " hand (grasp " + c.grasp() + ", on " +
+                        c.attached().link() + "; " +
+                        (c.scene_object().empty() ? "geometry from the task (" + c.geometry_source() + ")"
+                                                  : "scene object '" + c.scene_object() + "' carried") +
+                        ")");
+  }
   if (print_path && t.points_size() > 0) {
     std::vector<std::string> names(t.joint_names().begin(), t.joint_names().end());
     std::cout << "joints: " << Join(names, " ") << "\n";
@@ -275,6 +293,8 @@ void AddPlanCommand(CLI::App& app, Commands& cmds) {
   p->add_option("--orientation-tolerance", a->orientation_tolerance, "pose goal rotation tolerance, rad (default 0.01)");
   p->add_option("--task", a->task, "a named task goal (assembly, pouring, box, bottle, ...)");
   p->add_option("--task-param", a->task_params, "task parameter KEY=VALUE (repeatable)");
+  p->add_option("--task-object", a->task_objects,
+                "TASK_OBJECT=SCENE_OBJECT: the scene object a task object is, where the names differ (repeatable)");
   p->add_option("--planner", a->planner, "planner: auto (default), a synergy planner (zos_rrtconnect, fos_bkpiece, ...) or an OMPL baseline (rrtconnect, ...)");
   p->add_option("--param", a->planner_params, "planner parameter NAME=VALUE (repeatable)");
   p->add_option("--model", a->model, "synergy model: auto (default: by task likeness), a model name, or none");
@@ -308,6 +328,9 @@ void AddPlanCommand(CLI::App& app, Commands& cmds) {
       "  synergos plan --request demo_plan.json --seed 11 --json > plan.json\n"
       "  synergos plan --group left_arm --goal-pose left_palm_link=0.5,0.3,1.0,0,1,0,0 --model none "
       "--planner rrtconnect\n"
+      "  synergos plan --group arms --task pouring --model pouring --planner zos_rrtconnect --instances 4\n"
+      "A task goal carries the objects its hands hold at the start (printed as 'carried'); their scene "
+      "copies are left out of that plan only.\n"
       "Named states (home, ready, ...) are fetched with Robot.GetNamedState; the goal takes the group's "
       "values.\n"
       "An unknown --planner is refused by the server with the list of planner ids.");

@@ -417,6 +417,39 @@ TEST_F(CliTest, PlanPaddingAllowedContactsAndTrajectory) {
   EXPECT_TRUE(Has(r.err, "fos_bkpiece") && Has(r.err, "rrtconnect")) << Describe(r);
 }
 
+// A task goal: the objects the hands carry are printed, and bound to other scene objects on request.
+TEST_F(CliTest, PlanTaskPrintsTheCarriedObjects) {
+  const std::vector<std::string> plan = {"plan",   "--group", "arms",    "--task", "pouring", "--model", "none",
+                                         "--planner", "rrtconnect", "--time", "1", "--instances", "2", "--seed", "3"};
+  auto with = [&](std::vector<std::string> extra, bool json = false) {
+    std::vector<std::string> all = plan;
+    all.insert(all.end(), extra.begin(), extra.end());
+    if (json) all.insert(all.begin(), "--json");
+    return Cli(all);
+  };
+  Result r = with({});
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << Describe(r);
+  EXPECT_TRUE(Has(r.out, "carried") &&
+              Has(r.out, "bottle in the left hand (grasp bottle_side_wrap, on left_flange; scene object 'bottle' carried)"))
+      << Describe(r);
+  EXPECT_TRUE(Has(r.out, "glass in the right hand (grasp glass_side_wrap, on right_flange;")) << Describe(r);
+
+  r = with({"--task-object", "bottle=assembly_can"}, true);
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << Describe(r);
+  const auto j = Json(r);
+  ASSERT_EQ(j["result"]["carried_objects"].size(), 2u) << r.out;
+  EXPECT_EQ(j["result"]["carried_objects"][0]["object"], "bottle");
+  EXPECT_EQ(j["result"]["carried_objects"][0]["scene_object"], "assembly_can");
+  EXPECT_EQ(j["result"]["carried_objects"][0]["attached"]["link"], "left_flange");
+
+  r = with({"--task-object", "nope=table"});
+  EXPECT_EQ(r.code, 3) << Describe(r);
+  EXPECT_TRUE(Has(r.err, "goal.task.scene_objects[nope]")) << Describe(r);
+  r = Cli({"plan", "--group", "arms", "--goal", "ready", "--task-object", "bottle=table"});
+  EXPECT_EQ(r.code, 2) << Describe(r);
+  EXPECT_TRUE(Has(r.err, "--task-object")) << Describe(r);
+}
+
 TEST_F(CliTest, YamlRequestFilesWhenSupported) {
   const std::string dir = test::MakeTempDir("synergos-cli-yaml");
   std::ofstream(dir + "/eval.yaml") << "group: left_arm\npath:\n  points:\n"

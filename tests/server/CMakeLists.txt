@@ -53,6 +53,9 @@ set_tests_properties(execution_integration_test PROPERTIES LABELS integration TI
 # The model registry over a models directory shared by replicas (no server process).
 synergos_test(NAME model_registry_test SOURCES model_registry_test.cc DEPS synergos::server)
 
+# The objects a task plan carries (server/task_objects.h; no server process).
+synergos_test(NAME task_objects_test SOURCES task_objects_test.cc DEPS synergos::server synergos::tasks)
+
 # TLS, mutual TLS, the bearer token and the non-loopback rule, over a real socket; certificates made
 # at test time with the openssl command (Debian package openssl, install-deps.sh test group).
 add_executable(security_test security_test.cc)

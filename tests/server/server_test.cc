@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -765,9 +767,14 @@ TEST_F(ServerTest, PlanTaskGoalAssembly) {
   const auto code = out.result().status().code();
   EXPECT_TRUE(code == v1::Status::SUCCESS || code == v1::Status::NO_SOLUTION_IN_TIME || code == v1::Status::UNREACHABLE)
       << out.result().status().reason();
-  // The task allows each grasping hand to touch its object, but the objects stay at their scene
-  // poses and the sampled start grasps (objects anywhere in their table areas) bring arm links into
-  // the table: UNREACHABLE with the reason is an answer too.
+  // The hands carry the can and the holder (attached at their grasps, their scene copies left out),
+  // but the branch nearest to the start of some sampled grasps brings arm links into the table:
+  // UNREACHABLE with the reason is an answer too.
+  ASSERT_EQ(out.result().carried_objects_size(), 2);
+  EXPECT_EQ(out.result().carried_objects(0).object(), "assembly_can");
+  EXPECT_EQ(out.result().carried_objects(0).hand(), "left");
+  EXPECT_EQ(out.result().carried_objects(1).object(), "assembly_holder");
+  EXPECT_EQ(out.result().carried_objects(1).attached().link(), "right_flange");
   if (code == v1::Status::SUCCESS) {
     EXPECT_GE(out.result().trajectory().points_size(), 2);
   }
@@ -818,6 +825,221 @@ TEST_F(ServerTest, PlanTaskGoalAssembly) {
 
   r.mutable_goal()->mutable_task()->set_task("no_such_task");
   ExpectError(planning_->Plan(Ctx().get(), r, &out), grpc::StatusCode::NOT_FOUND, "goal.task.task");
+}
+
+// ---------------------------------------------------------------- task plans carry their objects
+
+v1::SceneChange RemoveChange(const std::string& name) {
+  v1::SceneChange c;
+  c.mutable_remove()->set_name(name);
+  return c;
+}
+v1::SceneChange AddChange(const v1::CollisionObject& object) {
+  v1::SceneChange c;
+  *c.mutable_add()->mutable_object() = object;
+  return c;
+}
+// Attaches a carried object as the plan did: its geometry at its pose on its link.
+v1::SceneChange AttachChange(const v1::AttachedObject& a) {
+  v1::SceneChange c;
+  *c.mutable_attach()->mutable_object() = a.object();
+  c.mutable_attach()->set_link(a.link());
+  *c.mutable_attach()->mutable_touch_links() = a.touch_links();
+  return c;
+}
+
+Eigen::Isometry3d FromProto(const v1::Pose& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(p.position().x(), p.position().y(), p.position().z());
+  t.linear() = Eigen::Quaterniond(p.orientation().w(), p.orientation().x(), p.orientation().y(), p.orientation().z())
+                   .normalized()
+                   .toRotationMatrix();
+  return t;
+}
+
+const v1::CarriedObject* Carried(const v1::PlanResult& r, const std::string& object) {
+  for (const v1::CarriedObject& c : r.carried_objects()) {
+    if (c.object() == object) return &c;
+  }
+  return nullptr;
+}
+
+// Pouring planned through the server with its own shipped model: the bottle and the glass are
+// carried (attached at their grasps, the scene copies left out for the plan only), the path is
+// collision-free in that world (re-checked by Evaluation with the objects attached through the
+// Scene API), an obstacle the empty hand passes but the carried bottle hits is seen, and the plan
+// with it avoids it or says why not.
+TEST_F(ServerTest, PlanTaskGoalCarriesItsObjects) {
+  auto apply = [&](const std::vector<v1::SceneChange>& changes) {
+    v1::ApplySceneDiffRequest d;
+    for (const v1::SceneChange& c : changes) *d.add_changes() = c;
+    v1::ApplySceneDiffResponse dr;
+    const grpc::Status s = scene_->ApplySceneDiff(Ctx().get(), d, &dr);
+    EXPECT_TRUE(s.ok()) << s.error_message();
+    return dr.version();
+  };
+  auto current = [&] {
+    v1::GetSceneRequest g;
+    v1::GetSceneResponse s;
+    EXPECT_TRUE(scene_->GetScene(Ctx().get(), g, &s).ok());
+    return s;
+  };
+  auto evaluate = [&](const v1::JointTrajectory& path, std::uint64_t version) {
+    v1::EvaluatePathRequest e;
+    e.set_group("arms");
+    *e.mutable_path() = path;
+    e.mutable_path()->clear_joint_names();
+    for (auto& pt : *e.mutable_path()->mutable_points()) {
+      pt.clear_velocities();
+      pt.clear_time_from_start_s();
+    }
+    e.set_scene_version(version);
+    e.set_compute_clearance(false);
+    v1::EvaluatePathResponse out;
+    const grpc::Status s = evaluation_->EvaluatePath(Ctx().get(), e, &out);
+    EXPECT_TRUE(s.ok()) << s.error_message();
+    return out;
+  };
+
+  // The table scene holds every table task's objects at nominal places, the Assembly ones inside the
+  // Pouring areas: the Pouring scene keeps the table, the bottle and the glass.
+  const v1::GetSceneResponse before = current();
+  std::vector<v1::CollisionObject> others;
+  std::vector<v1::SceneChange> remove_others;
+  v1::CollisionObject bottle_copy, glass_copy;
+  for (const v1::CollisionObject& o : before.objects()) {
+    if (o.name() == "bottle") bottle_copy = o;
+    if (o.name() == "glass") glass_copy = o;
+    // (An octree left by the point-cloud test stays: octrees cannot be re-added by a diff.)
+    const bool octree = o.shapes_size() == 1 && o.shapes(0).geometry().has_octree();
+    if (o.name() == "table" || o.name() == "bottle" || o.name() == "glass" || octree) continue;
+    others.push_back(o);
+    remove_others.push_back(RemoveChange(o.name()));
+  }
+  ASSERT_FALSE(bottle_copy.name().empty());
+  const std::uint64_t pouring_scene = apply(remove_others);
+
+  // The shipped Pouring model is among the server's models (the shipped defaults are loaded).
+  v1::PlanRequest r;
+  r.set_group("arms");
+  r.mutable_goal()->mutable_task()->set_task("pouring");
+  r.set_planner("zos_rrtconnect");
+  r.set_model("pouring");
+  r.set_allowed_time_s(10);
+  r.set_num_instances(4);
+  r.set_seed(5);
+  v1::PlanResponse out;
+  grpc::Status s = planning_->Plan(Ctx(40).get(), r, &out);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  const v1::PlanResult& res = out.result();
+  ASSERT_EQ(res.status().code(), v1::Status::SUCCESS) << res.status().reason();
+  EXPECT_GE(res.metrics().num_valid_queries(), 1);
+  EXPECT_GE(res.timed_trajectory().points_size(), 2);
+  {
+    std::ifstream in(std::string(SYNERGOS_TEST_ROBOTS_DIR) + "/madar/models/pouring.synm", std::ios::binary);
+    EXPECT_EQ(res.model_sha256(), Sha256Hex(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>())));
+  }
+  ASSERT_EQ(res.carried_objects_size(), 2);
+  const v1::CarriedObject* bottle = Carried(res, "bottle");
+  const v1::CarriedObject* glass = Carried(res, "glass");
+  ASSERT_TRUE(bottle && glass);
+  EXPECT_EQ(bottle->hand(), "left");
+  EXPECT_EQ(bottle->grasp(), "bottle_side_wrap");
+  EXPECT_EQ(bottle->scene_object(), "bottle");
+  EXPECT_EQ(bottle->geometry_source(), "scene");
+  EXPECT_EQ(bottle->attached().link(), "left_flange");
+  EXPECT_EQ(bottle->attached().object().shapes_size(), 2);  // the scene bottle's body and neck
+  EXPECT_EQ(glass->hand(), "right");
+  EXPECT_EQ(glass->attached().link(), "right_flange");
+  // The plan changed nothing: same version, the bottle and the glass still on the table.
+  EXPECT_EQ(res.scene_version(), pouring_scene);
+  const v1::GetSceneResponse after = current();
+  EXPECT_EQ(after.version(), pouring_scene);
+  EXPECT_EQ(after.attached_size(), 0);
+  EXPECT_EQ(after.objects_size(), before.objects_size() - static_cast<int>(others.size()));
+  EXPECT_TRUE(std::any_of(after.objects().begin(), after.objects().end(),
+                          [](const v1::CollisionObject& o) { return o.name() == "bottle"; }));
+
+  // Against the scene alone the carried objects are not seen; with them attached as the plan had
+  // them (Scene API, a new version), the path and the timed trajectory are collision-free.
+  const std::uint64_t carried_scene = apply({RemoveChange("bottle"), RemoveChange("glass"),
+                                             AttachChange(bottle->attached()), AttachChange(glass->attached())});
+  v1::EvaluatePathResponse e = evaluate(res.trajectory(), carried_scene);
+  EXPECT_TRUE(e.valid()) << e.status().reason();
+  e = evaluate(res.timed_trajectory(), carried_scene);
+  EXPECT_TRUE(e.valid()) << e.status().reason();
+
+  // An obstacle just beyond the bottle's opening (0.125 m along its axis) halfway along the
+  // trajectory, overlapping the opening by 4 mm: the carried bottle hits it, the hand alone
+  // (nothing attached) passes it.
+  constexpr double kObstacleRadius = 0.01;
+  const v1::TrajectoryPoint& mid = res.timed_trajectory().points(res.timed_trajectory().points_size() / 2);
+  v1::ComputeFkRequest fk;
+  for (int j = 0; j < res.timed_trajectory().joint_names_size(); ++j) {
+    fk.mutable_state()->add_names(res.timed_trajectory().joint_names(j));
+    fk.mutable_state()->add_positions(mid.positions(j));
+  }
+  fk.add_links("left_flange");
+  v1::ComputeFkResponse fo;
+  ASSERT_TRUE(robot_->ComputeFk(Ctx().get(), fk, &fo).ok());
+  const Eigen::Vector3d neck =
+      FromProto(fo.poses(0).pose()) * FromProto(bottle->attached().object().pose()) * Eigen::Vector3d(0, 0, 0.125 + kObstacleRadius - 0.004);
+  v1::CollisionObject obstacle;
+  obstacle.set_name("neck_obstacle");
+  obstacle.mutable_pose()->mutable_position()->set_x(neck.x());
+  obstacle.mutable_pose()->mutable_position()->set_y(neck.y());
+  obstacle.mutable_pose()->mutable_position()->set_z(neck.z());
+  obstacle.add_shapes()->mutable_geometry()->mutable_sphere()->set_radius(kObstacleRadius);
+  const std::uint64_t blocked = apply({AddChange(obstacle)});
+  e = evaluate(res.timed_trajectory(), blocked);
+  ASSERT_FALSE(e.valid());
+  EXPECT_EQ(e.violation().kind(), v1::PathViolation::COLLISION);
+  bool bottle_hits = false;
+  for (const v1::AllowedCollision& c : e.violation().contacts()) {
+    bottle_hits |= (c.a() == "bottle" && c.b() == "neck_obstacle") || (c.a() == "neck_obstacle" && c.b() == "bottle");
+  }
+  EXPECT_TRUE(bottle_hits) << e.violation().reason();
+  // Nothing attached and neither object in the scene: the robot alone passes the obstacle.
+  const std::uint64_t empty_hands = apply({RemoveChange("bottle"), RemoveChange("glass")});
+  e = evaluate(res.timed_trajectory(), empty_hands);
+  EXPECT_TRUE(e.valid()) << e.status().reason() << " " << e.violation().ShortDebugString();
+
+  // Planned again there (the scene no longer holds the bottle and the glass: their geometry comes
+  // from the task's scene file): the path avoids the obstacle with the bottle carried, or the
+  // answer says why there is none.
+  s = planning_->Plan(Ctx(40).get(), r, &out);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  ASSERT_EQ(out.result().carried_objects_size(), 2);
+  EXPECT_EQ(Carried(out.result(), "bottle")->geometry_source(), "task_scene");
+  EXPECT_TRUE(Carried(out.result(), "bottle")->scene_object().empty());
+  if (out.result().status().code() == v1::Status::SUCCESS) {
+    const std::uint64_t recheck = apply({AttachChange(Carried(out.result(), "bottle")->attached()),
+                                         AttachChange(Carried(out.result(), "glass")->attached())});
+    e = evaluate(out.result().timed_trajectory(), recheck);
+    EXPECT_TRUE(e.valid()) << e.status().reason();
+    apply({RemoveChange("bottle"), RemoveChange("glass")});
+  } else {
+    EXPECT_FALSE(out.result().status().reason().empty());
+  }
+
+  // Bindings: a task object named after another scene object, and the bad ones.
+  r.set_allowed_time_s(0.5);
+  r.set_model("none");
+  r.set_planner("rrtconnect");
+  (*r.mutable_goal()->mutable_task()->mutable_scene_objects())["nope"] = "table";
+  ExpectError(planning_->Plan(Ctx().get(), r, &out), grpc::StatusCode::NOT_FOUND, "goal.task.scene_objects[nope]");
+  r.mutable_goal()->mutable_task()->clear_scene_objects();
+  (*r.mutable_goal()->mutable_task()->mutable_scene_objects())["bottle"] = "bottle";  // no longer in the scene
+  ExpectError(planning_->Plan(Ctx().get(), r, &out), grpc::StatusCode::NOT_FOUND, "goal.task.scene_objects[bottle]");
+
+  // The shared server's scene as it was: the obstacle out, the objects back.
+  std::vector<v1::SceneChange> restore = {RemoveChange("neck_obstacle"), AddChange(bottle_copy), AddChange(glass_copy)};
+  for (const v1::CollisionObject& o : others) restore.push_back(AddChange(o));
+  apply(restore);
+  const v1::GetSceneResponse restored = current();
+  EXPECT_EQ(restored.objects_size(), before.objects_size());
+  EXPECT_EQ(restored.attached_size(), before.attached_size());
+  ExpectAlive();
 }
 
 TEST_F(ServerTest, PlanBadInput) {
