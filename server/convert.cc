@@ -200,8 +200,12 @@ void ObjectToProto(const scene::Object& o, bool summary, v1::CollisionObject* ou
     const scene::Geometry& g = *s.geometry;
     v1::Geometry* pg = os->mutable_geometry();
     switch (g.type) {
-      case scene::GeometryType::kBox: VectorToProto(g.size, pg->mutable_box()->mutable_size()); break;
-      case scene::GeometryType::kSphere: pg->mutable_sphere()->set_radius(g.radius); break;
+      case scene::GeometryType::kBox:
+        VectorToProto(g.size, pg->mutable_box()->mutable_size());
+        break;
+      case scene::GeometryType::kSphere:
+        pg->mutable_sphere()->set_radius(g.radius);
+        break;
       case scene::GeometryType::kCylinder:
         pg->mutable_cylinder()->set_radius(g.radius);
         pg->mutable_cylinder()->set_length(g.length);

@@ -268,17 +268,18 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
     if (tg.task().empty()) throw InvalidArgument("goal.task.task", "required: a task name");
     task = LoadNamedTask(state.robots_dir, robot.name(), tg.task(), "goal.task.task");
     if (!tg.parameters().empty()) {
-      throw InvalidArgument("goal.task.parameters", "task '" + tg.task() + "' is sampled over its own parameter "
-                                                    "ranges; fixing parameters is not supported by this server version");
+      throw InvalidArgument("goal.task.parameters",
+                            "task '" + tg.task() +
+                                "' is sampled over its own parameter "
+                                "ranges; fixing parameters is not supported by this server version");
     }
     const std::map<std::string, std::string> bindings(tg.scene_objects().begin(), tg.scene_objects().end());
     task_objects = PlanTaskObjects(robot, *task, *p.scene->scene(), bindings, "goal.task");
     p.carried = task_objects.carried;
   }
   if (!task_objects.changes.empty()) {
-    p.world = p.scene->DerivedWorld(task_objects.key, padding, [&](const scene::Scene& s) {
-      return s.Apply(task_objects.changes);
-    });
+    p.world = p.scene->DerivedWorld(task_objects.key, padding,
+                                    [&](const scene::Scene& s) { return s.Apply(task_objects.changes); });
   } else {
     p.world = r.has_padding() ? p.scene->WorldWithPadding(padding) : p.scene->World();
   }
@@ -417,8 +418,9 @@ PreparedPlan Prepare(ServerState& state, const Call& call, const v1::PlanRequest
           accept = [&](const Eigen::VectorXd& full) { return task_checker->IsValid(robot.GetGroupValues(group, full)); };
         }
       }
-      const TaskSets sets = SampleTaskSets(model, group, *task, start, q.params.query.num_sampled_queries,
-                                           r.seed() != 0 ? r.seed() : 1, accept ? &reference : nullptr, accept);
+      const TaskSets sets =
+          SampleTaskSets(model, group, *task, start, q.params.query.num_sampled_queries,
+                         r.seed() != 0 ? r.seed() : 1, accept ? &reference : nullptr, accept);
       start_set.out = sets.start;
       goal.out = sets.goal;
       goal.requested = sets.draws;

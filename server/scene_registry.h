@@ -41,8 +41,9 @@ class SceneVersion {
   /// names what `derive` does, so that calls deriving the same share the world; the last
   /// kDerivedWorlds are kept.
   /// @throws whatever `derive` throws; as CollisionWorld::Build.
-  collision::CollisionWorldPtr DerivedWorld(const std::string& key, const collision::CollisionParams& padding,
-                                            const std::function<scene::ScenePtr(const scene::Scene&)>& derive) const;
+  collision::CollisionWorldPtr DerivedWorld(
+      const std::string& key, const collision::CollisionParams& padding,
+      const std::function<scene::ScenePtr(const scene::Scene&)>& derive) const;
   static constexpr std::size_t kDerivedWorlds = 4;
 
  private:

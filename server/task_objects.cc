@@ -103,6 +103,12 @@ TaskObjects PlanTaskObjects(const robot::RobotModel& robot, const tasks::Task& t
                           " grasps; a plan carries each object with one grasp through the motion");
     }
     const tasks::Grasp* grasp = task.FindGrasp(at_start.grasps.front());
+    const tasks::TaskObject* object = grasp ? task.FindObject(grasp->object) : nullptr;
+    if (object == nullptr) {
+      throw FailedPrecondition(task_field + ": task '" + task.name + "': the " + side +
+                               " hand's start grasp '" + at_start.grasps.front() +
+                               "' names no grasp of an object of the task");
+    }
     if (at_goal.kind == tasks::HandRequirement::Kind::kGrasp &&
         !(at_goal.grasps.size() == 1 && at_goal.grasps.front() == grasp->name)) {
       throw InvalidArgument(task_field,
@@ -110,7 +116,6 @@ TaskObjects PlanTaskObjects(const robot::RobotModel& robot, const tasks::Task& t
                                 "' at the start and another at the goal; a plan carries each object with "
                                 "one grasp through the motion (a re-grasp is not one motion)");
     }
-    const tasks::TaskObject* object = task.FindObject(grasp->object);
     const std::string name = scene_name(*object);
     if (std::find(carried_scene_names.begin(), carried_scene_names.end(), name) !=
         carried_scene_names.end()) {

@@ -293,8 +293,9 @@ void AddPlanCommand(CLI::App& app, Commands& cmds) {
   p->add_option("--orientation-tolerance", a->orientation_tolerance, "pose goal rotation tolerance, rad (default 0.01)");
   p->add_option("--task", a->task, "a named task goal (assembly, pouring, box, bottle, ...)");
   p->add_option("--task-param", a->task_params, "task parameter KEY=VALUE (repeatable)");
-  p->add_option("--task-object", a->task_objects,
-                "TASK_OBJECT=SCENE_OBJECT: the scene object a task object is, where the names differ (repeatable)");
+  p->add_option(
+      "--task-object", a->task_objects,
+      "TASK_OBJECT=SCENE_OBJECT: the scene object a task object is, where the names differ (repeatable)");
   p->add_option("--planner", a->planner, "planner: auto (default), a synergy planner (zos_rrtconnect, fos_bkpiece, ...) or an OMPL baseline (rrtconnect, ...)");
   p->add_option("--param", a->planner_params, "planner parameter NAME=VALUE (repeatable)");
   p->add_option("--model", a->model, "synergy model: auto (default: by task likeness), a model name, or none");

@@ -419,8 +419,9 @@ TEST_F(CliTest, PlanPaddingAllowedContactsAndTrajectory) {
 
 // A task goal: the objects the hands carry are printed, and bound to other scene objects on request.
 TEST_F(CliTest, PlanTaskPrintsTheCarriedObjects) {
-  const std::vector<std::string> plan = {"plan",   "--group", "arms",    "--task", "pouring", "--model", "none",
-                                         "--planner", "rrtconnect", "--time", "1", "--instances", "2", "--seed", "3"};
+  const std::vector<std::string> plan = {"plan",    "--group",     "arms",      "--task",     "pouring",
+                                         "--model", "none",        "--planner", "rrtconnect", "--time",
+                                         "1",       "--instances", "2",         "--seed",     "3"};
   auto with = [&](std::vector<std::string> extra, bool json = false) {
     std::vector<std::string> all = plan;
     all.insert(all.end(), extra.begin(), extra.end());
@@ -429,8 +430,10 @@ TEST_F(CliTest, PlanTaskPrintsTheCarriedObjects) {
   };
   Result r = with({});
   ASSERT_TRUE(r.code == 0 || r.code == 1) << Describe(r);
-  EXPECT_TRUE(Has(r.out, "carried") &&
-              Has(r.out, "bottle in the left hand (grasp bottle_side_wrap, on left_flange; scene object 'bottle' carried)"))
+  EXPECT_TRUE(
+      Has(r.out, "carried") &&
+      Has(r.out,
+          "bottle in the left hand (grasp bottle_side_wrap, on left_flange; scene object 'bottle' carried)"))
       << Describe(r);
   EXPECT_TRUE(Has(r.out, "glass in the right hand (grasp glass_side_wrap, on right_flange;")) << Describe(r);
 

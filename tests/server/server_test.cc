@@ -8,10 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <limits>
 #include <memory>
-#include <functional>
 #include <random>
 #include <thread>
 
@@ -851,9 +851,10 @@ v1::SceneChange AttachChange(const v1::AttachedObject& a) {
 Eigen::Isometry3d FromProto(const v1::Pose& p) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.translation() = Eigen::Vector3d(p.position().x(), p.position().y(), p.position().z());
-  t.linear() = Eigen::Quaterniond(p.orientation().w(), p.orientation().x(), p.orientation().y(), p.orientation().z())
-                   .normalized()
-                   .toRotationMatrix();
+  t.linear() =
+      Eigen::Quaterniond(p.orientation().w(), p.orientation().x(), p.orientation().y(), p.orientation().z())
+          .normalized()
+          .toRotationMatrix();
   return t;
 }
 
@@ -937,7 +938,8 @@ TEST_F(ServerTest, PlanTaskGoalCarriesItsObjects) {
   EXPECT_GE(res.timed_trajectory().points_size(), 2);
   {
     std::ifstream in(std::string(SYNERGOS_TEST_ROBOTS_DIR) + "/madar/models/pouring.synm", std::ios::binary);
-    EXPECT_EQ(res.model_sha256(), Sha256Hex(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>())));
+    EXPECT_EQ(res.model_sha256(),
+              Sha256Hex(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>())));
   }
   ASSERT_EQ(res.carried_objects_size(), 2);
   const v1::CarriedObject* bottle = Carried(res, "bottle");
@@ -962,8 +964,9 @@ TEST_F(ServerTest, PlanTaskGoalCarriesItsObjects) {
 
   // Against the scene alone the carried objects are not seen; with them attached as the plan had
   // them (Scene API, a new version), the path and the timed trajectory are collision-free.
-  const std::uint64_t carried_scene = apply({RemoveChange("bottle"), RemoveChange("glass"),
-                                             AttachChange(bottle->attached()), AttachChange(glass->attached())});
+  const std::uint64_t carried_scene =
+      apply({RemoveChange("bottle"), RemoveChange("glass"), AttachChange(bottle->attached()),
+             AttachChange(glass->attached())});
   v1::EvaluatePathResponse e = evaluate(res.trajectory(), carried_scene);
   EXPECT_TRUE(e.valid()) << e.status().reason();
   e = evaluate(res.timed_trajectory(), carried_scene);
@@ -982,8 +985,8 @@ TEST_F(ServerTest, PlanTaskGoalCarriesItsObjects) {
   fk.add_links("left_flange");
   v1::ComputeFkResponse fo;
   ASSERT_TRUE(robot_->ComputeFk(Ctx().get(), fk, &fo).ok());
-  const Eigen::Vector3d neck =
-      FromProto(fo.poses(0).pose()) * FromProto(bottle->attached().object().pose()) * Eigen::Vector3d(0, 0, 0.125 + kObstacleRadius - 0.004);
+  const Eigen::Vector3d neck = FromProto(fo.poses(0).pose()) * FromProto(bottle->attached().object().pose()) *
+                               Eigen::Vector3d(0, 0, 0.125 + kObstacleRadius - 0.004);
   v1::CollisionObject obstacle;
   obstacle.set_name("neck_obstacle");
   obstacle.mutable_pose()->mutable_position()->set_x(neck.x());
@@ -996,7 +999,8 @@ TEST_F(ServerTest, PlanTaskGoalCarriesItsObjects) {
   EXPECT_EQ(e.violation().kind(), v1::PathViolation::COLLISION);
   bool bottle_hits = false;
   for (const v1::AllowedCollision& c : e.violation().contacts()) {
-    bottle_hits |= (c.a() == "bottle" && c.b() == "neck_obstacle") || (c.a() == "neck_obstacle" && c.b() == "bottle");
+    bottle_hits |=
+        (c.a() == "bottle" && c.b() == "neck_obstacle") || (c.a() == "neck_obstacle" && c.b() == "bottle");
   }
   EXPECT_TRUE(bottle_hits) << e.violation().reason();
   // Nothing attached and neither object in the scene: the robot alone passes the obstacle.
@@ -1027,13 +1031,17 @@ TEST_F(ServerTest, PlanTaskGoalCarriesItsObjects) {
   r.set_model("none");
   r.set_planner("rrtconnect");
   (*r.mutable_goal()->mutable_task()->mutable_scene_objects())["nope"] = "table";
-  ExpectError(planning_->Plan(Ctx().get(), r, &out), grpc::StatusCode::NOT_FOUND, "goal.task.scene_objects[nope]");
+  ExpectError(planning_->Plan(Ctx().get(), r, &out), grpc::StatusCode::NOT_FOUND,
+              "goal.task.scene_objects[nope]");
   r.mutable_goal()->mutable_task()->clear_scene_objects();
-  (*r.mutable_goal()->mutable_task()->mutable_scene_objects())["bottle"] = "bottle";  // no longer in the scene
-  ExpectError(planning_->Plan(Ctx().get(), r, &out), grpc::StatusCode::NOT_FOUND, "goal.task.scene_objects[bottle]");
+  (*r.mutable_goal()->mutable_task()->mutable_scene_objects())["bottle"] =
+      "bottle";  // no longer in the scene
+  ExpectError(planning_->Plan(Ctx().get(), r, &out), grpc::StatusCode::NOT_FOUND,
+              "goal.task.scene_objects[bottle]");
 
   // The shared server's scene as it was: the obstacle out, the objects back.
-  std::vector<v1::SceneChange> restore = {RemoveChange("neck_obstacle"), AddChange(bottle_copy), AddChange(glass_copy)};
+  std::vector<v1::SceneChange> restore = {RemoveChange("neck_obstacle"), AddChange(bottle_copy),
+                                          AddChange(glass_copy)};
   for (const v1::CollisionObject& o : others) restore.push_back(AddChange(o));
   apply(restore);
   const v1::GetSceneResponse restored = current();
