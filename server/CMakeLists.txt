@@ -17,6 +17,7 @@ add_library(synergos_server STATIC
   evaluation_service.cc
   goals.cc
   chapter5_plans.cc
+  task_objects.cc
   model_selection.cc
   planning_service.cc
   recordings.cc
