@@ -1,11 +1,13 @@
 #include "server/goals.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 
 #include "core/common/error.h"
 #include "core/ik/ur5.h"
+#include "core/planning/thread_pool.h"
 #include "core/robot/kinematics.h"
 #include "core/tasks/random.h"
 #include "core/tasks/sampling.h"
@@ -249,134 +251,221 @@ FlangeTarget FlangeTargetOfLink(const robot::RobotModelPtr& model, const scene::
   return t;
 }
 
+namespace {
+
+// One solved set of one draw: no hand target (the state's group values), a configuration, or
+// skipped (with the reason).
+struct SetOutcome {
+  enum class Kind { kNoTargets, kSolved, kSkipped } kind = Kind::kSkipped;
+  Eigen::VectorXd q;
+  std::string reason;
+};
+
+// The per-draw solver of SampleTaskSets: read-only setup shared by every worker, scratch and the
+// accept tests its own.
+class DrawSolver {
+ public:
+  struct Setup {
+    const robot::RobotModel* robot = nullptr;
+    const robot::Group* group = nullptr;
+    std::vector<std::string> arms;
+    std::vector<ArmIk> arm_ik;
+    std::vector<Eigen::Isometry3d> world_arm_base;
+    Eigen::Isometry3d world_from_base = Eigen::Isometry3d::Identity();
+    // The state whose targeted arms hold the branch reference, per set of targeted arms (bit k:
+    // arm_ik[k]).
+    std::vector<Eigen::VectorXd> nearest_to;
+  };
+
+  DrawSolver(const Setup& setup, const SamplingTests& tests) : setup_(setup), tests_(tests) {}
+
+  static bool Needs(const tasks::ConstraintSet& set, tasks::Hand hand) {
+    return set.hand(hand).kind != tasks::HandRequirement::Kind::kNone;
+  }
+
+  SetOutcome Solve(const tasks::SetPoses& poses, const tasks::ConstraintSet& set) {
+    const Setup& su = setup_;
+    const robot::RobotModel& robot = *su.robot;
+    SetOutcome out;
+    targeted_.clear();
+    which_.clear();
+    world_flange_.clear();
+    std::size_t mask = 0;
+    for (tasks::Hand hand : {tasks::Hand::kLeft, tasks::Hand::kRight}) {
+      if (!Needs(set, hand) || !poses.hand(hand).present) continue;
+      const std::size_t k = static_cast<std::size_t>(
+          std::find(su.arms.begin(), su.arms.end(), tasks::HandName(hand)) - su.arms.begin());
+      targeted_.push_back(&su.arm_ik[k]);
+      which_.push_back(k);
+      mask |= std::size_t{1} << k;
+      world_flange_.push_back(su.world_from_base * poses.hand(hand).flange_in_base);
+    }
+    if (targeted_.empty()) {
+      out.kind = SetOutcome::Kind::kNoTargets;
+      return out;
+    }
+    // The reference differs from the state in the targeted arms only, whose joints the IK
+    // replaces: the base (and so the world targets) and every other coordinate are the state's.
+    const Eigen::VectorXd& reference = su.nearest_to[mask];
+    q_.resize(targeted_.size());
+    for (std::size_t a = 0; a < targeted_.size(); ++a) {
+      if (!SolveArm(*targeted_[a], su.world_arm_base[which_[a]], world_flange_[a], reference, q_[a],
+                    &out.reason)) {
+        return out;
+      }
+    }
+    const auto& accept = tests_.accept;
+    const auto& accept_arm = tests_.accept_arm;
+    // Of every combination of the arms' solutions, nearest to the reference first, the first one
+    // `accept` takes. A combination holding a solution that `accept_arm` rejected is skipped: the
+    // caller guarantees that `accept` would reject it too.
+    const std::vector<std::size_t> combos =
+        RankCombinations(targeted_, q_, reference, accept ? std::size_t{64} : std::size_t{1});
+    const bool prune = accept && accept_arm && targeted_.size() > 1;
+    if (prune) {
+      arm_verdict_.resize(targeted_.size());
+      for (std::size_t a = 0; a < targeted_.size(); ++a) arm_verdict_[a].assign(q_[a].size(), 0);
+    }
+    candidate_ = reference;
+    for (std::size_t c = 0; c < combos.size(); c += targeted_.size()) {
+      const std::size_t* combo = combos.data() + c;
+      if (prune) {
+        bool rejected = false;
+        for (std::size_t a = 0; a < targeted_.size() && !rejected; ++a)
+          rejected = arm_verdict_[a][combo[a]] < 0;
+        if (rejected) continue;
+      }
+      SetCombination(targeted_, q_, combo, candidate_);
+      if (!accept || accept(candidate_)) {
+        out.kind = SetOutcome::Kind::kSolved;
+        out.q = robot.GetGroupValues(*su.group, candidate_);
+        return out;
+      }
+      if (prune) {
+        // Until one arm explains the rejection (an arm whose verdict is left unknown is asked when
+        // a later rejected combination holds its solution).
+        for (std::size_t a = 0; a < targeted_.size(); ++a) {
+          signed char& v = arm_verdict_[a][combo[a]];
+          if (v == 0) v = accept_arm(targeted_[a]->side, candidate_) ? 1 : -1;
+          if (v < 0) break;
+        }
+      }
+    }
+    out.reason = "no IK solution accepted";
+    return out;
+  }
+
+ private:
+  const Setup& setup_;
+  SamplingTests tests_;
+  std::vector<const ArmIk*> targeted_;
+  std::vector<std::size_t> which_;
+  std::vector<Eigen::Isometry3d> world_flange_;
+  std::vector<std::vector<ik::Vector6d>> q_;
+  std::vector<std::vector<signed char>>
+      arm_verdict_;  // per targeted arm and solution: 0 unknown, 1 kept, -1 rejected
+  Eigen::VectorXd candidate_;
+};
+
+// Fewest draws worth a second thread (each extra worker builds its own tests).
+constexpr int kMinParallelDraws = 8;
+
+}  // namespace
+
 TaskSets SampleTaskSets(const robot::RobotModelPtr& model, const robot::Group& group, const tasks::Task& task,
                         const Eigen::VectorXd& state, int draws, std::uint64_t seed,
                         const Eigen::VectorXd* branch_reference,
                         const std::function<bool(const Eigen::VectorXd&)>& accept,
-                        const std::function<bool(const std::string&, const Eigen::VectorXd&)>& accept_arm) {
+                        const std::function<bool(const std::string&, const Eigen::VectorXd&)>& accept_arm,
+                        const SamplingWorkers* workers) {
   const robot::RobotModel& robot = *model;
-  const std::vector<std::string> arms = GroupArms(robot, group);
+  DrawSolver::Setup setup;
+  setup.robot = &robot;
+  setup.group = &group;
+  setup.arms = GroupArms(robot, group);
   robot::Kinematics kin(model);
   const std::vector<Eigen::Isometry3d>& link_poses = kin.ComputeLinkPoses(state);
-  const Eigen::Isometry3d world_from_base = link_poses[static_cast<std::size_t>(robot.FindLink("base_link"))];
+  setup.world_from_base = link_poses[static_cast<std::size_t>(robot.FindLink("base_link"))];
   // Looked up once: the arms' IK data and the world poses of their bases, which no arm joint moves
   // (so they are the same for `state` and for the branch reference below).
-  std::vector<ArmIk> arm_ik;
-  std::vector<Eigen::Isometry3d> world_arm_base;
-  for (const std::string& side : arms) {
-    arm_ik.push_back(MakeArmIk(robot, side));
-    world_arm_base.push_back(link_poses[static_cast<std::size_t>(arm_ik.back().base_link)]);
+  for (const std::string& side : setup.arms) {
+    setup.arm_ik.push_back(MakeArmIk(robot, side));
+    setup.world_arm_base.push_back(link_poses[static_cast<std::size_t>(setup.arm_ik.back().base_link)]);
   }
-  auto needs = [&](const tasks::ConstraintSet& set, tasks::Hand hand) {
-    return set.hand(hand).kind != tasks::HandRequirement::Kind::kNone;
-  };
   for (const tasks::ConstraintSet* set : {&task.start, &task.goal}) {
     for (tasks::Hand hand : {tasks::Hand::kLeft, tasks::Hand::kRight}) {
       const std::string side = tasks::HandName(hand);
-      if (needs(*set, hand) && std::find(arms.begin(), arms.end(), side) == arms.end()) {
+      if (DrawSolver::Needs(*set, hand) &&
+          std::find(setup.arms.begin(), setup.arms.end(), side) == setup.arms.end()) {
         throw InvalidArgument("group", "task '" + task.name + "' moves the " + side + " arm; group '" +
                                            group.name + "' does not contain '" + side +
                                            "_arm' (use e.g. 'arms')");
       }
     }
   }
-  TaskSets sets;
+  if (branch_reference != nullptr && branch_reference->size() != state.size()) {
+    throw InvalidArgument("branch_reference", "expected a full state of " + std::to_string(state.size()) +
+                                                  " coordinates, got " +
+                                                  std::to_string(branch_reference->size()));
+  }
+  setup.nearest_to.resize(std::size_t{1} << setup.arm_ik.size());
+  for (std::size_t mask = 0; mask < setup.nearest_to.size(); ++mask) {
+    Eigen::VectorXd& reference = setup.nearest_to[mask];
+    reference = state;
+    if (branch_reference == nullptr) continue;
+    for (std::size_t k = 0; k < setup.arm_ik.size(); ++k) {
+      if ((mask >> k & 1) == 0) continue;
+      for (int v : setup.arm_ik[k].vars) reference[v] = (*branch_reference)[v];
+    }
+  }
+
+  // The draws' poses, in order (one generator), then each draw's start and goal solved.
   tasks::TaskRng rng(seed);
-  const Eigen::VectorXd fixed = robot.GetGroupValues(group, state);
-  // The state whose targeted arms hold the branch reference, per set of targeted arms (bit k: arm_ik[k]).
-  std::vector<Eigen::VectorXd> nearest_to(std::size_t{1} << arm_ik.size());
-  std::vector<const ArmIk*> targeted;
-  std::vector<std::size_t> which;
-  std::vector<std::vector<ik::Vector6d>> q;
-  std::vector<std::vector<signed char>>
-      arm_verdict;  // per targeted arm and solution: 0 unknown, 1 kept, -1 rejected
-  Eigen::VectorXd candidate;
-  auto solve = [&](const tasks::SetPoses& poses, const tasks::ConstraintSet& set,
-                   std::vector<Eigen::VectorXd>& out, int& unreachable) {
-    targeted.clear();
-    which.clear();
-    std::size_t mask = 0;
-    std::vector<Eigen::Isometry3d> world_flange;
-    for (tasks::Hand hand : {tasks::Hand::kLeft, tasks::Hand::kRight}) {
-      if (!needs(set, hand) || !poses.hand(hand).present) continue;
-      const std::size_t k =
-          static_cast<std::size_t>(std::find(arms.begin(), arms.end(), tasks::HandName(hand)) - arms.begin());
-      targeted.push_back(&arm_ik[k]);
-      which.push_back(k);
-      mask |= std::size_t{1} << k;
-      world_flange.push_back(world_from_base * poses.hand(hand).flange_in_base);
-    }
-    if (targeted.empty()) {
-      if (out.empty()) out.push_back(fixed);
-      return;
-    }
-    // The reference differs from the state in the targeted arms only, whose joints the IK
-    // replaces: the base (and so the world targets) and every other coordinate are the state's.
-    Eigen::VectorXd& reference = nearest_to[mask];
-    if (reference.size() == 0) {
-      reference = state;
-      if (branch_reference != nullptr) {
-        if (branch_reference->size() != state.size()) {
-          throw InvalidArgument("branch_reference", "expected a full state of " +
-                                                        std::to_string(state.size()) + " coordinates, got " +
-                                                        std::to_string(branch_reference->size()));
-        }
-        for (const ArmIk* a : targeted) {
-          for (int v : a->vars) reference[v] = (*branch_reference)[v];
-        }
-      }
-    }
-    std::string reason;
-    q.resize(targeted.size());
-    for (std::size_t a = 0; a < targeted.size(); ++a) {
-      if (!SolveArm(*targeted[a], world_arm_base[which[a]], world_flange[a], reference, q[a], &reason)) {
-        ++unreachable;
-        if (sets.first_reason.empty()) sets.first_reason = reason;
-        return;
-      }
-    }
-    // Of every combination of the arms' solutions, nearest to the reference first, the first one
-    // `accept` takes. A combination holding a solution that `accept_arm` rejected is skipped: the
-    // caller guarantees that `accept` would reject it too.
-    const std::vector<std::size_t> combos =
-        RankCombinations(targeted, q, reference, accept ? std::size_t{64} : std::size_t{1});
-    const bool prune = accept && accept_arm && targeted.size() > 1;
-    if (prune) {
-      arm_verdict.resize(targeted.size());
-      for (std::size_t a = 0; a < targeted.size(); ++a) arm_verdict[a].assign(q[a].size(), 0);
-    }
-    candidate = reference;
-    for (std::size_t c = 0; c < combos.size(); c += targeted.size()) {
-      const std::size_t* combo = combos.data() + c;
-      if (prune) {
-        bool rejected = false;
-        for (std::size_t a = 0; a < targeted.size() && !rejected; ++a)
-          rejected = arm_verdict[a][combo[a]] < 0;
-        if (rejected) continue;
-      }
-      SetCombination(targeted, q, combo, candidate);
-      if (!accept || accept(candidate)) {
-        out.push_back(robot.GetGroupValues(group, candidate));
-        return;
-      }
-      if (prune) {
-        // Until one arm explains the rejection (an arm whose verdict is left unknown is asked when
-        // a later rejected combination holds its solution).
-        for (std::size_t a = 0; a < targeted.size(); ++a) {
-          signed char& v = arm_verdict[a][combo[a]];
-          if (v == 0) v = accept_arm(targeted[a]->side, candidate) ? 1 : -1;
-          if (v < 0) break;
-        }
-      }
-    }
-    ++unreachable;
-    if (sets.first_reason.empty()) sets.first_reason = "no IK solution accepted";
+  std::vector<tasks::TaskPoses> poses;
+  poses.reserve(static_cast<std::size_t>(std::max(draws, 0)));
+  for (int i = 0; i < draws; ++i) poses.push_back(tasks::SampleTaskPoses(task, rng));
+  const std::size_t jobs = 2 * poses.size();
+  std::vector<SetOutcome> outcomes(jobs);
+  auto solve = [&](DrawSolver& solver, std::size_t k) {
+    const tasks::TaskPoses& p = poses[k / 2];
+    outcomes[k] = k % 2 == 0 ? solver.Solve(p.start, task.start) : solver.Solve(p.goal, task.goal);
   };
-  for (int i = 0; i < draws; ++i) {
-    const tasks::TaskPoses poses = tasks::SampleTaskPoses(task, rng);
-    solve(poses.start, task.start, sets.start, sets.unreachable_start);
-    solve(poses.goal, task.goal, sets.goal, sets.unreachable_goal);
-    ++sets.draws;
+  const SamplingTests own{accept, accept_arm};
+  const std::size_t threads = workers == nullptr || workers->pool == nullptr || !workers->make_tests ||
+                                      workers->pool->IsWorkerThread() || draws < kMinParallelDraws
+                                  ? 1
+                                  : workers->pool->size();
+  if (threads < 2) {
+    DrawSolver solver(setup, own);
+    for (std::size_t k = 0; k < jobs; ++k) solve(solver, k);
+  } else {
+    std::vector<SamplingTests> extra;
+    for (std::size_t t = 1; t < threads; ++t) extra.push_back(workers->make_tests());
+    std::atomic<std::size_t> next{0};
+    workers->pool->RunJob(threads, [&](std::size_t t) {
+      DrawSolver solver(setup, t == 0 ? own : extra[t - 1]);
+      for (std::size_t k = next.fetch_add(1); k < jobs; k = next.fetch_add(1)) solve(solver, k);
+    });
+  }
+
+  TaskSets sets;
+  const Eigen::VectorXd fixed = robot.GetGroupValues(group, state);
+  for (std::size_t k = 0; k < jobs; ++k) {
+    SetOutcome& o = outcomes[k];
+    std::vector<Eigen::VectorXd>& out = k % 2 == 0 ? sets.start : sets.goal;
+    switch (o.kind) {
+      case SetOutcome::Kind::kNoTargets:
+        if (out.empty()) out.push_back(fixed);
+        break;
+      case SetOutcome::Kind::kSolved:
+        out.push_back(std::move(o.q));
+        break;
+      case SetOutcome::Kind::kSkipped:
+        ++(k % 2 == 0 ? sets.unreachable_start : sets.unreachable_goal);
+        if (sets.first_reason.empty()) sets.first_reason = o.reason;
+        break;
+    }
+    if (k % 2 == 1) ++sets.draws;
   }
   return sets;
 }

@@ -14,6 +14,10 @@
 #include "core/scene/scene.h"
 #include "core/tasks/task.h"
 
+namespace synergos::planning {
+class ThreadPool;
+}  // namespace synergos::planning
+
 namespace synergos::server {
 
 /// The UR5 arms whose six coordinates `group` contains: "left", "right" or both, in that order.
@@ -67,12 +71,32 @@ struct TaskSets {
   int unreachable_start = 0, unreachable_goal = 0;
   std::string first_reason;  ///< why the first skipped draw was skipped
 };
+/// The accept tests of SampleTaskSets (see there), as one worker's own copy.
+struct SamplingTests {
+  std::function<bool(const Eigen::VectorXd&)> accept;
+  std::function<bool(const std::string& side, const Eigen::VectorXd&)> accept_arm;
+};
+
+/// Extra threads for SampleTaskSets: the draws' poses are drawn first, in order, on the calling
+/// thread; then the draws are solved on `pool` (the caller's tests on the calling worker, those of
+/// `make_tests` on each other one); the sets are merged in draw order, so they are those of one
+/// thread. `make_tests` must give tests with the same verdicts as the caller's `accept` and
+/// `accept_arm` that may run concurrently with them (e.g. each with its own collision checker).
+struct SamplingWorkers {
+  planning::ThreadPool* pool = nullptr;
+  std::function<SamplingTests()> make_tests;
+};
+
+/// `workers` (may be null): solve the draws on a pool, see SamplingWorkers. Not used when the
+/// caller is a worker of that pool (the draws are then solved on the calling thread).
+/// @throws InvalidArgument naming "branch_reference" when it is not a full state.
 TaskSets SampleTaskSets(
     const robot::RobotModelPtr& robot, const robot::Group& group, const tasks::Task& task,
     const Eigen::VectorXd& state, int draws, std::uint64_t seed,
     const Eigen::VectorXd* branch_reference = nullptr,
     const std::function<bool(const Eigen::VectorXd&)>& accept = nullptr,
-    const std::function<bool(const std::string& side, const Eigen::VectorXd&)>& accept_arm = nullptr);
+    const std::function<bool(const std::string& side, const Eigen::VectorXd&)>& accept_arm = nullptr,
+    const SamplingWorkers* workers = nullptr);
 
 /// Loads `<robots_dir>/<robot>/tasks/<name>.json`. @throws NotFound naming `field`; InvalidArgument
 /// for a malformed name (anything but [A-Za-z0-9_-]).

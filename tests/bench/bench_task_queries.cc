@@ -128,7 +128,7 @@ int RunTaskQueries(const std::vector<std::string>& args) {
           t_plain = Since(t0);
         } else {
           const Clock::time_point t0 = Clock::now();
-          fast = SampleTable42Sets(model, tw, *box, 100, seed, sampling_checker);
+          fast = SampleTable42Sets(model, tw, *box, 100, seed, sampling_checker, &pool);
           t_fast = Since(t0);
         }
       }

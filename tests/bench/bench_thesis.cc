@@ -487,7 +487,7 @@ Experiment Table42Task(Madar& m, const Options& opt, planning::ThreadPool& pool,
     const Clock::time_point ts = Clock::now();
     // N_c draws; each draw's collision-free IK branches nearest to the own B_k's mean
     // (SampleTable42Sets).
-    const server::TaskSets sets = SampleTable42Sets(m.model, tw, *own_box, 100, seed, sampling_checker);
+    const server::TaskSets sets = SampleTable42Sets(m.model, tw, *own_box, 100, seed, sampling_checker, &pool);
     const double sampling = Since(ts);
     // The robot's state: home, or (when the grasped objects touch the body at home) the first start
     // configuration that is free at contact.

@@ -150,7 +150,8 @@ void ExpectSameSets(const server::TaskSets& a, const server::TaskSets& b) {
 }
 
 // The task-set sampling (IK branches ranked lazily, arms that collide on their own pruning the
-// combinations, the pairs between the arms alone for combinations of clean arms) and the query
+// combinations, the pairs between the arms alone for combinations of clean arms; on one thread and
+// with the draws solved on a 2-thread pool) and the query
 // procedure (list entries evaluated on a 2-thread pool) give, on fixed seeds, the same sets and the
 // same queries bit for bit as their plain baselines: every combination built and checked in full,
 // every candidate on one thread. The sets are not trivial: both have members and skipped draws
@@ -175,6 +176,11 @@ TEST_P(TaskQueries, FastSamplingAndQuerySelectionEqualThePlainOnes) {
         [&](const Eigen::VectorXd& full) { return checker.IsValid(model->GetGroupValues(arms, full)); });
     const server::TaskSets fast = Sample(tw, *own, 100, seed);
     ExpectSameSets(plain, fast);
+    {
+      SCOPED_TRACE("draws solved on the 2-thread pool");
+      planning::GroupChecker on_pool(tw.world, "arms", home, 0.02);
+      ExpectSameSets(plain, SampleTable42Sets(model, tw, *own, 100, seed, on_pool, &pool));
+    }
     rejected_draws += fast.unreachable_start + fast.unreachable_goal;
     // The server's form: no filter, the nearest branch of each draw.
     ExpectSameSets(ReferenceSampleTaskSets(model, arms, tw.task, home, 100, seed),

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "core/collision/collision_checker.h"
+#include "core/planning/thread_pool.h"
 #include "core/scene/scene.h"
 #include "core/tasks/random.h"
 #include "core/tasks/sampling.h"
@@ -58,61 +59,104 @@ class CleanArmSolutions {
 
 }  // namespace
 
+namespace {
+
+// The accept tests of one Table 4.2 sampling thread (SampleTable42Sets): its own checkers and caches.
+// The pairs of `arms` fall into three parts: those without the right arm's bodies (the left arm's
+// joints alone decide them), those without the left arm's, and those between the arms. A
+// combination of the arms' IK solutions is valid (checker.IsValid) exactly when it is within the
+// limits and no part has a colliding pair. So: a solution that collides on its own (with the body,
+// the scene, itself) rejects every combination holding it (SampleTaskSets' accept_arm), and a
+// combination of two solutions found clean on their own needs only the pairs between the arms
+// checked.
+class Table42Tests {
+ public:
+  Table42Tests(const robot::RobotModelPtr& model, const collision::CollisionWorldPtr& world,
+               planning::GroupChecker& checker)
+      : model_(model), arms_(model->FindGroup("arms")), checker_(checker), arm_checker_(world) {
+    const collision::CollisionWorld& w = *world;
+    const collision::PairSetPtr& pairs = w.GroupPairs("arms");
+    const std::vector<int> left_bodies = w.BodiesMovedBy("left_arm"),
+                           right_bodies = w.BodiesMovedBy("right_arm");
+    alone_[0] = w.PairsWithout(*pairs, right_bodies);
+    alone_[1] = w.PairsWithout(*pairs, left_bodies);
+    between_ = w.PairsBetween(*pairs, left_bodies, right_bodies);
+    // Each arm's coordinates in the group's order.
+    for (int side = 0; side < 2; ++side) {
+      for (int v : model->FindGroup(side == 0 ? "left_arm" : "right_arm").variables) {
+        index_[side].push_back(static_cast<Eigen::Index>(
+            std::find(arms_.variables.begin(), arms_.variables.end(), v) - arms_.variables.begin()));
+      }
+    }
+  }
+
+  bool Accept(const Eigen::VectorXd& full) {
+    q_ = model_->GetGroupValues(arms_, full);
+    if (clean_[0].Contains(q_, index_[0]) && clean_[1].Contains(q_, index_[1])) {
+      return WithinLimits(q_) &&
+             !arm_checker_.InCollision(checker_.FullState(q_), *between_, collision::Margin::kPlanning);
+    }
+    return checker_.IsValid(q_);
+  }
+
+  bool AcceptArm(const std::string& side, const Eigen::VectorXd& full) {
+    q_ = model_->GetGroupValues(arms_, full);
+    const int s = side == "left" ? 0 : 1;
+    const bool ok =
+        !arm_checker_.InCollision(checker_.FullState(q_), *alone_[s], collision::Margin::kPlanning);
+    if (ok) clean_[s].Add(q_, index_[s]);
+    return ok;
+  }
+
+ private:
+  bool WithinLimits(const Eigen::VectorXd& g) const {  // as GroupChecker::IsValid
+    for (Eigen::Index i = 0; i < g.size(); ++i) {
+      if (checker_.continuous()[static_cast<std::size_t>(i)]) continue;
+      if (!(g[i] >= checker_.lower()[i] - 1e-9 && g[i] <= checker_.upper()[i] + 1e-9)) return false;
+    }
+    return true;
+  }
+
+  robot::RobotModelPtr model_;
+  const robot::Group& arms_;
+  planning::GroupChecker& checker_;
+  collision::CollisionChecker arm_checker_;
+  collision::PairSetPtr alone_[2], between_;
+  std::vector<Eigen::Index> index_[2];
+  CleanArmSolutions clean_[2];
+  Eigen::VectorXd q_;
+};
+
+server::SamplingTests TestsOf(const std::shared_ptr<Table42Tests>& t) {
+  return {[t](const Eigen::VectorXd& full) { return t->Accept(full); },
+          [t](const std::string& side, const Eigen::VectorXd& full) { return t->AcceptArm(side, full); }};
+}
+
+}  // namespace
+
 server::TaskSets SampleTable42Sets(const robot::RobotModelPtr& model, const TaskWorld& world,
                                    const synergy::SynergyBox& box, int draws, std::uint64_t seed,
-                                   planning::GroupChecker& checker) {
+                                   planning::GroupChecker& checker, planning::ThreadPool* pool) {
   const robot::Group& arms = model->FindGroup("arms");
   Eigen::VectorXd reference = model->HomeState();
   model->SetGroupValues(arms, box.mean(), reference);
-  // The pairs of `arms` fall into three parts: those without the right arm's bodies (the left arm's
-  // joints alone decide them), those without the left arm's, and those between the arms. A
-  // combination of the arms' IK solutions is valid (checker.IsValid) exactly when it is within the
-  // limits and no part has a colliding pair. So: a solution that collides on its own rejects every
-  // combination holding it (SampleTaskSets' accept_arm), and a combination of two solutions found
-  // clean on their own needs only the pairs between the arms checked.
-  const collision::CollisionWorld& w = *world.world;
-  const collision::PairSetPtr& pairs = w.GroupPairs("arms");
-  const std::vector<int> left_bodies = w.BodiesMovedBy("left_arm"),
-                         right_bodies = w.BodiesMovedBy("right_arm");
-  const collision::PairSetPtr left_alone = w.PairsWithout(*pairs, right_bodies);
-  const collision::PairSetPtr right_alone = w.PairsWithout(*pairs, left_bodies);
-  const collision::PairSetPtr between = w.PairsBetween(*pairs, left_bodies, right_bodies);
-  collision::CollisionChecker arm_checker(world.world);
-  // Each arm's coordinates in the group's order.
-  std::vector<Eigen::Index> index[2];
-  for (int side = 0; side < 2; ++side) {
-    for (int v : model->FindGroup(side == 0 ? "left_arm" : "right_arm").variables) {
-      index[side].push_back(static_cast<Eigen::Index>(
-          std::find(arms.variables.begin(), arms.variables.end(), v) - arms.variables.begin()));
-    }
-  }
-  CleanArmSolutions clean[2];
-  Eigen::VectorXd q;
-  auto within_limits = [&](const Eigen::VectorXd& g) {  // as GroupChecker::IsValid
-    for (Eigen::Index i = 0; i < g.size(); ++i) {
-      if (checker.continuous()[static_cast<std::size_t>(i)]) continue;
-      if (!(g[i] >= checker.lower()[i] - 1e-9 && g[i] <= checker.upper()[i] + 1e-9)) return false;
-    }
-    return true;
+  const server::SamplingTests own = TestsOf(std::make_shared<Table42Tests>(model, world.world, checker));
+  server::SamplingWorkers workers;
+  workers.pool = pool;
+  workers.make_tests = [&] {
+    // Each extra thread: its own group checker, as `checker` (group "arms" at home).
+    struct Owned {
+      planning::GroupChecker checker;
+      Table42Tests tests;
+      Owned(const robot::RobotModelPtr& m, const collision::CollisionWorldPtr& w, double resolution)
+          : checker(w, "arms", m->HomeState(), resolution), tests(m, w, checker) {}
+    };
+    auto owned = std::make_shared<Owned>(model, world.world, checker.resolution());
+    std::shared_ptr<Table42Tests> tests(owned, &owned->tests);
+    return TestsOf(tests);
   };
-  return server::SampleTaskSets(
-      model, arms, world.task, model->HomeState(), draws, seed, &reference,
-      [&](const Eigen::VectorXd& full) {
-        q = model->GetGroupValues(arms, full);
-        if (clean[0].Contains(q, index[0]) && clean[1].Contains(q, index[1])) {
-          return within_limits(q) &&
-                 !arm_checker.InCollision(checker.FullState(q), *between, collision::Margin::kPlanning);
-        }
-        return checker.IsValid(q);
-      },
-      [&](const std::string& side, const Eigen::VectorXd& full) {
-        q = model->GetGroupValues(arms, full);
-        const int s = side == "left" ? 0 : 1;
-        const bool ok = !arm_checker.InCollision(checker.FullState(q), s == 0 ? *left_alone : *right_alone,
-                                                 collision::Margin::kPlanning);
-        if (ok) clean[s].Add(q, index[s]);
-        return ok;
-      });
+  return server::SampleTaskSets(model, arms, world.task, model->HomeState(), draws, seed, &reference,
+                                own.accept, own.accept_arm, pool != nullptr ? &workers : nullptr);
 }
 
 TaskWorld BuildTaskWorld(const robot::RobotModelPtr& model, const std::string& robots,

@@ -12,6 +12,7 @@
 
 #include "core/collision/collision_world.h"
 #include "core/planning/group_checker.h"
+#include "core/planning/thread_pool.h"
 #include "core/robot/robot_model.h"
 #include "core/synergy/box.h"
 #include "core/tasks/task.h"
@@ -33,10 +34,12 @@ struct TaskWorld {
 /// branches of the mapped demonstrations, joint values the 2π copies nearest to it) that is
 /// collision-free in the task's world. `checker`: group "arms" in `world.world` at `home`. The
 /// combinations holding an arm solution that collides on its own (with the body, the scene, itself)
-/// are skipped without a full check: the same sets as checking each (task_queries_test).
+/// are skipped without a full check: the same sets as checking each (task_queries_test). `pool`
+/// (may be null): the draws are solved on it (server::SamplingWorkers, each extra thread with its
+/// own checkers), the same sets.
 server::TaskSets SampleTable42Sets(const robot::RobotModelPtr& model, const TaskWorld& world,
                                    const synergy::SynergyBox& box, int draws, std::uint64_t seed,
-                                   planning::GroupChecker& checker);
+                                   planning::GroupChecker& checker, planning::ThreadPool* pool = nullptr);
 
 /// Loads `<robots>/madar/tasks/<task_name>.json` and builds its world for `model`.
 TaskWorld BuildTaskWorld(const robot::RobotModelPtr& model, const std::string& robots,
