@@ -4,9 +4,10 @@
 // branch nearest to the own B_k's mean: SampleTable42Sets) and the query procedure (projections onto
 // B_k, their segment checks, the n_c = 10 closest kept: planning::SelectQueries). Each is timed
 // against its plain baseline (tests/bench/reference_queries.h) in the same process, on the same
-// seeds, and the outputs are compared: the sets and the selected queries must be identical. Then
-// the whole plan (MotionPlanner::Plan, 10 instances racing on the 2-thread pool) gives the planning
-// time a caller waits: sampling + query procedure + search.
+// seeds, and the outputs are compared: the sets and the selected queries must be identical. The
+// sampling runs on the 2-thread pool (its draws solved in parallel) and, for its own ratio, on one
+// thread. Then the whole plan (MotionPlanner::Plan, 10 instances racing on the 2-thread pool) gives
+// the planning time a caller waits: sampling + query procedure + search.
 // Usage: synergos-bench t42_queries [--robots DIR] [--runs N] [--tasks assembly,pouring,box]
 //        (defaults: $SYNERGOS_ROBOTS_DIR, else the source tree's robots; 20 runs, seeds 4200...)
 
@@ -114,27 +115,32 @@ int RunTaskQueries(const std::vector<std::string>& args) {
       return sampling_checker.IsValid(model->GetGroupValues(arms, full));
     };
     planning::MotionPlanner planner(tw.world, pool);
-    std::vector<double> ref_sampling, new_sampling, ref_query, new_query, plan_query, plan_search, total;
+    std::vector<double> ref_sampling, serial_sampling, new_sampling, ref_query, new_query, plan_query,
+        plan_search, total;
     int solved = 0, planned = 0;
     for (int r = 0; r < runs; ++r) {
       const std::uint64_t seed = 4200 + static_cast<std::uint64_t>(r);
-      // Alternate which path runs first, so that neither always finds the caches warm.
-      server::TaskSets plain, fast;
-      double t_plain = 0, t_fast = 0;
-      for (int order = 0; order < 2; ++order) {
-        if ((order == 0) == (r % 2 == 0)) {
-          const Clock::time_point t0 = Clock::now();
+      // Rotate which path runs first, so that none always finds the caches warm.
+      server::TaskSets plain, serial, fast;
+      double t_plain = 0, t_serial = 0, t_fast = 0;
+      for (int order = 0; order < 3; ++order) {
+        const int which = (order + r) % 3;
+        const Clock::time_point t0 = Clock::now();
+        if (which == 0) {
           plain = ReferenceSampleTaskSets(model, arms, tw.task, home, 100, seed, &reference, accept);
           t_plain = Since(t0);
+        } else if (which == 1) {
+          serial = SampleTable42Sets(model, tw, *box, 100, seed, sampling_checker);
+          t_serial = Since(t0);
         } else {
-          const Clock::time_point t0 = Clock::now();
           fast = SampleTable42Sets(model, tw, *box, 100, seed, sampling_checker, &pool);
           t_fast = Since(t0);
         }
       }
       ref_sampling.push_back(t_plain);
+      serial_sampling.push_back(t_serial);
       new_sampling.push_back(t_fast);
-      if (!SameSets(plain, fast)) {
+      if (!SameSets(plain, fast) || !SameSets(plain, serial)) {
         ++mismatches;
         std::printf("MISMATCH %s seed %llu: task sets differ\n", name.c_str(),
                     static_cast<unsigned long long>(seed));
@@ -197,6 +203,8 @@ int RunTaskQueries(const std::vector<std::string>& args) {
     Metric(p + "sampling_reference_ms", Median(ref_sampling) * 1e3, "ms");
     Metric(p + "sampling_ms", Median(new_sampling) * 1e3, "ms");
     Metric(p + "sampling_speedup", Median(ref_sampling) / Median(new_sampling), "x");
+    Metric(p + "sampling_one_thread_ms", Median(serial_sampling) * 1e3, "ms");
+    Metric(p + "sampling_pool_speedup", Median(serial_sampling) / Median(new_sampling), "x");
     if (!new_query.empty()) {
       Metric(p + "query_reference_ms", Median(ref_query) * 1e3, "ms");
       Metric(p + "query_ms", Median(new_query) * 1e3, "ms");
