@@ -167,9 +167,18 @@ std::vector<std::size_t> RankCombinations(const std::vector<const ArmIk*>& arms,
       index[a] = 0;
     }
   }
-  std::stable_sort(ranked.begin(), ranked.end(),
-                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  // Ties in enumeration order: the order of a stable sort by distance, without its buffer. Only
+  // the first `max_results` are ordered.
   const std::size_t n = std::min(max_results, ranked.size());
+  const auto by_distance = [](const auto& x, const auto& y) {
+    return x.first < y.first || (x.first == y.first && x.second < y.second);
+  };
+  if (n == 1) {
+    std::iter_swap(ranked.begin(), std::min_element(ranked.begin(), ranked.end(), by_distance));
+  } else {
+    std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(n), ranked.end(),
+                      by_distance);
+  }
   std::vector<std::size_t> out;
   out.reserve(n * arms.size());
   for (std::size_t r = 0; r < n; ++r) {
