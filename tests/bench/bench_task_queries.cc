@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <ctime>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -36,6 +37,14 @@ using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// CPU time of the calling thread, s: the work of a one-thread path, whatever else runs on the
+// machine (wall-clock figures of a shared machine wait for a core).
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 double Median(std::vector<double> v) {
@@ -115,6 +124,7 @@ int RunTaskQueries(const std::vector<std::string>& args) {
       return sampling_checker.IsValid(model->GetGroupValues(arms, full));
     };
     planning::MotionPlanner planner(tw.world, pool);
+    std::vector<double> ref_sampling_cpu, serial_sampling_cpu;
     std::vector<double> ref_sampling, serial_sampling, new_sampling, ref_query, new_query, plan_query,
         plan_search, total;
     int solved = 0, planned = 0;
@@ -126,12 +136,15 @@ int RunTaskQueries(const std::vector<std::string>& args) {
       for (int order = 0; order < 3; ++order) {
         const int which = (order + r) % 3;
         const Clock::time_point t0 = Clock::now();
+        const double c0 = ThreadCpuSeconds();
         if (which == 0) {
           plain = ReferenceSampleTaskSets(model, arms, tw.task, home, 100, seed, &reference, accept);
           t_plain = Since(t0);
+          ref_sampling_cpu.push_back(ThreadCpuSeconds() - c0);
         } else if (which == 1) {
           serial = SampleTable42Sets(model, tw, *box, 100, seed, sampling_checker);
           t_serial = Since(t0);
+          serial_sampling_cpu.push_back(ThreadCpuSeconds() - c0);
         } else {
           fast = SampleTable42Sets(model, tw, *box, 100, seed, sampling_checker, &pool);
           t_fast = Since(t0);
@@ -205,6 +218,8 @@ int RunTaskQueries(const std::vector<std::string>& args) {
     Metric(p + "sampling_speedup", Median(ref_sampling) / Median(new_sampling), "x");
     Metric(p + "sampling_one_thread_ms", Median(serial_sampling) * 1e3, "ms");
     Metric(p + "sampling_pool_speedup", Median(serial_sampling) / Median(new_sampling), "x");
+    Metric(p + "sampling_reference_cpu_ms", Median(ref_sampling_cpu) * 1e3, "ms");
+    Metric(p + "sampling_one_thread_cpu_ms", Median(serial_sampling_cpu) * 1e3, "ms");
     if (!new_query.empty()) {
       Metric(p + "query_reference_ms", Median(ref_query) * 1e3, "ms");
       Metric(p + "query_ms", Median(new_query) * 1e3, "ms");
