@@ -286,7 +286,10 @@ class DrawSolver {
     std::vector<Eigen::VectorXd> nearest_to;
   };
 
-  DrawSolver(const Setup& setup, const SamplingTests& tests) : setup_(setup), tests_(tests) {}
+  // The tests are used by reference (on the calling thread the caller's own functions, not copies).
+  DrawSolver(const Setup& setup, const std::function<bool(const Eigen::VectorXd&)>& accept,
+             const std::function<bool(const std::string&, const Eigen::VectorXd&)>& accept_arm)
+      : setup_(setup), accept_(accept), accept_arm_(accept_arm) {}
 
   static bool Needs(const tasks::ConstraintSet& set, tasks::Hand hand) {
     return set.hand(hand).kind != tasks::HandRequirement::Kind::kNone;
@@ -323,8 +326,8 @@ class DrawSolver {
         return out;
       }
     }
-    const auto& accept = tests_.accept;
-    const auto& accept_arm = tests_.accept_arm;
+    const auto& accept = accept_;
+    const auto& accept_arm = accept_arm_;
     // Of every combination of the arms' solutions, nearest to the reference first, the first one
     // `accept` takes. A combination holding a solution that `accept_arm` rejected is skipped: the
     // caller guarantees that `accept` would reject it too.
@@ -366,7 +369,8 @@ class DrawSolver {
 
  private:
   const Setup& setup_;
-  SamplingTests tests_;
+  const std::function<bool(const Eigen::VectorXd&)>& accept_;
+  const std::function<bool(const std::string&, const Eigen::VectorXd&)>& accept_arm_;
   std::vector<const ArmIk*> targeted_;
   std::vector<std::size_t> which_;
   std::vector<Eigen::Isometry3d> world_flange_;
@@ -439,20 +443,20 @@ TaskSets SampleTaskSets(const robot::RobotModelPtr& model, const robot::Group& g
     const tasks::TaskPoses& p = poses[k / 2];
     outcomes[k] = k % 2 == 0 ? solver.Solve(p.start, task.start) : solver.Solve(p.goal, task.goal);
   };
-  const SamplingTests own{accept, accept_arm};
   const std::size_t threads = workers == nullptr || workers->pool == nullptr || !workers->make_tests ||
                                       workers->pool->IsWorkerThread() || draws < kMinParallelDraws
                                   ? 1
                                   : workers->pool->size();
   if (threads < 2) {
-    DrawSolver solver(setup, own);
+    DrawSolver solver(setup, accept, accept_arm);
     for (std::size_t k = 0; k < jobs; ++k) solve(solver, k);
   } else {
     std::vector<SamplingTests> extra;
     for (std::size_t t = 1; t < threads; ++t) extra.push_back(workers->make_tests());
     std::atomic<std::size_t> next{0};
     workers->pool->RunJob(threads, [&](std::size_t t) {
-      DrawSolver solver(setup, t == 0 ? own : extra[t - 1]);
+      DrawSolver solver(setup, t == 0 ? accept : extra[t - 1].accept,
+                        t == 0 ? accept_arm : extra[t - 1].accept_arm);
       for (std::size_t k = next.fetch_add(1); k < jobs; k = next.fetch_add(1)) solve(solver, k);
     });
   }
