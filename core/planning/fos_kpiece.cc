@@ -124,6 +124,7 @@ void FosKpiece::clear() {
     g->reset();
   }
   connection_ = {nullptr, nullptr};
+  grow_goal_tree_ = false;
   iterations_ = motions_checked_ = motions_valid_ = 0;
 }
 
@@ -256,8 +257,9 @@ ob::PlannerStatus FosKpiece::solve(const ob::PlannerTerminationCondition& ptc) {
     mean_norm_ = MeanFieldNorm(*field_, *si_, *sampler_);
   }
 
-  TreeGrid* a = start_.get();
-  TreeGrid* b = goal_.get();
+  // A resumed solve() grows the tree the previous one would have grown next.
+  TreeGrid* a = grow_goal_tree_ ? goal_.get() : start_.get();
+  TreeGrid* b = grow_goal_tree_ ? start_.get() : goal_.get();
   Eigen::VectorXi coord(k);
   bool solved = false;
   iterations_ = 0;
@@ -316,6 +318,7 @@ ob::PlannerStatus FosKpiece::solve(const ob::PlannerTerminationCondition& ptc) {
     }
     if (bidirectional_) std::swap(a, b);  // line 12
   }
+  grow_goal_tree_ = a == goal_.get();
   return solved ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::TIMEOUT;
 }
 

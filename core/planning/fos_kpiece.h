@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "core/planning/bidirectional_trees.h"
 #include "core/planning/first_order.h"
 #include "core/synergy/vector_field.h"
 
@@ -45,8 +46,12 @@ namespace synergos::planning {
 ///
 /// Parameters (declareParam): "range" ε (0 = 0.05 x maximum extent), "p_bias" (0.05),
 /// "cells_per_axis" (20), "border_fraction" (0.9), "failed_expansion_score_factor" (0.5),
-/// "lambda_min", "lambda_max", "max_iterations" (0 = none), "seed".
-class FosKpiece : public ompl::base::Planner {
+/// "lambda_min", "lambda_max", "max_iterations" (0 = none, per solve()), "seed".
+///
+/// solve() resumes: a later call continues the same trees, grids, λs, tree to grow next and
+/// generators where the previous call stopped (the time-sliced race), so solves of n1 and n2
+/// iterations grow the trees of one solve of n1 + n2 iterations. clear() starts over.
+class FosKpiece : public ompl::base::Planner, public PlannerCounters {
  public:
   /// `field`: f of Algorithm 10 line 4 (the synergy tree); `frame`: B_k of the tree cells.
   FosKpiece(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const synergy::VectorField> field,
@@ -78,8 +83,9 @@ class FosKpiece : public ompl::base::Planner {
   unsigned int getSeed() const { return seed_; }
 
   bool bidirectional() const { return bidirectional_; }
-  std::uint64_t iterations() const { return iterations_; }
-  std::size_t tree_nodes() const;
+  /// Iterations of the last solve().
+  std::uint64_t iterations() const override { return iterations_; }
+  std::size_t tree_nodes() const override;
   std::size_t tree_cells() const;
   std::uint64_t motions_checked() const { return motions_checked_; }
   std::uint64_t motions_valid() const { return motions_valid_; }
@@ -104,6 +110,7 @@ class FosKpiece : public ompl::base::Planner {
   unsigned int cells_per_axis_ = 20, max_iterations_ = 0, seed_ = 0;
   std::uint64_t iterations_ = 0, motions_checked_ = 0, motions_valid_ = 0;
   std::pair<const Motion*, const Motion*> connection_{nullptr, nullptr};
+  bool grow_goal_tree_ = false;  // the tree the next iteration grows (line 12 swaps them)
 };
 
 }  // namespace synergos::planning

@@ -318,7 +318,8 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
     ob::ProblemDefinitionPtr pdef;
     ob::PlannerPtr planner;
     HdRrtStar* hd_planner = nullptr;
-    PlannerCounters* counters = nullptr;  // the bidirectional tree planners (ZOS, chapter 5)
+    PlannerCounters* counters = nullptr;  // the tree planners (ZOS, chapter 5, the first-order ones)
+    bool budget_in_condition = false;     // counters, but the budget is the termination condition's
     std::int64_t evaluations = 0;         // of the termination condition, over every slice
     std::int64_t slices = 0;
     bool done = false;  // solved, failed or stopped: no further slice
@@ -395,6 +396,8 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
       } else if (IsFirstOrderPlanner(request.planner)) {
         // Seed 0: the planner seeds its RNG from this instance's seeded sampler.
         planner = MakeFirstOrderPlanner(request.planner, si, request.synergy_tree, params.range, 0);
+        run.counters = dynamic_cast<PlannerCounters*>(planner.get());  // not OMPL's VFRRT
+        run.budget_in_condition = true;
       } else if (zos) {
         auto p = std::make_shared<ZosRrtConnect>(si);
         p->setRange(params.range);
@@ -417,7 +420,9 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
     // The tree planners count their own iterations; RRTConnect's budget is its termination condition's
     // evaluations (one per iteration, plus one for the first goal of each solve()).
     const ob::PlannerTerminationCondition to_end = TerminationCondition(
-        token, run.hd_planner != nullptr || run.counters != nullptr ? 0 : budget, &run.evaluations);
+        token,
+        run.hd_planner != nullptr || (run.counters != nullptr && !run.budget_in_condition) ? 0 : budget,
+        &run.evaluations);
     const Clock::time_point slice_end =
         slice > 0 ? ts + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(slice))
                   : Clock::time_point::max();

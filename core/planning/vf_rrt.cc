@@ -53,6 +53,10 @@ void VfRrt::setup() {
 }
 
 void VfRrt::FreeMemory() {
+  if (goal_state_ != nullptr) {
+    si_->freeState(goal_state_);
+    goal_state_ = nullptr;
+  }
   if (!nn_) return;
   std::vector<Motion*> motions;
   nn_->list(motions);
@@ -80,15 +84,24 @@ ob::PlannerStatus VfRrt::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
   auto* goal = dynamic_cast<ob::GoalSampleableRegion*>(pdef_->getGoal().get());
   if (goal == nullptr) return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+  std::vector<Motion*> roots;  // added by this solve()
   while (const ob::State* st = pis_.nextStart()) {
     auto* m = new Motion;
     m->state = si_->allocState();
     si_->copyState(m->state, st);
     nn_->add(m);
+    roots.push_back(m);
   }
   if (nn_->size() == 0) return ob::PlannerStatus::INVALID_START;
-  const ob::State* goal_state = pis_.nextGoal(ptc);
-  if (goal_state == nullptr) return ob::PlannerStatus::INVALID_GOAL;
+  if (goal_state_ == nullptr) {
+    // Kept: a resumed solve() must not ask for the goal again (OMPL's input states hand a GoalState
+    // out once, then wait for the termination condition).
+    const ob::State* gs = pis_.nextGoal(ptc);
+    if (gs == nullptr) return ob::PlannerStatus::INVALID_GOAL;
+    goal_state_ = si_->allocState();
+    si_->copyState(goal_state_, gs);
+  }
+  const ob::State* goal_state = goal_state_;
   // Join the goal when a node is within one step of it (Algorithm 10, line 1, with q_bias the
   // goal): every new node, and the roots too, so a goal within a step of the start is not left
   // to the field to find.
@@ -107,10 +120,8 @@ ob::PlannerStatus VfRrt::solve(const ob::PlannerTerminationCondition& ptc) {
   };
   bool solved = false;
   if (goal_motion_ == nullptr) {
-    std::vector<Motion*> roots;
-    nn_->list(roots);
     for (Motion* m : roots) {
-      if (m->parent == nullptr && join_goal(m)) {
+      if (join_goal(m)) {
         solved = true;
         break;
       }

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "core/planning/bidirectional_trees.h"
 #include "core/planning/first_order.h"
 #include "core/synergy/vector_field.h"
 
@@ -32,8 +33,12 @@ namespace synergos::planning {
 /// (PlannerSeed): one instance is reproducible with a fixed iteration budget.
 ///
 /// Parameters (declareParam): "range" ε (> 0; 0 = 0.05 x the space's maximum extent), "goal_bias"
-/// [0, 1] (0.05), "lambda_min", "lambda_max", "max_iterations" (0 = none), "seed".
-class VfRrt : public ompl::base::Planner {
+/// [0, 1] (0.05), "lambda_min", "lambda_max", "max_iterations" (0 = none, per solve()), "seed".
+///
+/// solve() resumes: a later call continues the same tree, λ, goal and generators where the previous
+/// call stopped (the time-sliced race), so solves of n1 and n2 iterations grow the tree of one solve
+/// of n1 + n2 iterations. clear() starts over.
+class VfRrt : public ompl::base::Planner, public PlannerCounters {
  public:
   VfRrt(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const synergy::VectorField> field);
   ~VfRrt() override;
@@ -56,11 +61,12 @@ class VfRrt : public ompl::base::Planner {
   void setSeed(unsigned int s) { seed_ = s; }
   unsigned int getSeed() const { return seed_; }
 
-  std::uint64_t iterations() const { return iterations_; }
-  std::size_t tree_nodes() const;
+  /// Iterations of the last solve().
+  std::uint64_t iterations() const override { return iterations_; }
+  std::size_t tree_nodes() const override;
   /// λ after the last iteration.
   double lambda() const { return lambda_; }
-  /// Motions checked and motions found collision-free in the last solve (valid motion rate).
+  /// Motions checked and motions found collision-free since clear() (valid motion rate).
   std::uint64_t motions_checked() const { return motions_checked_; }
   std::uint64_t motions_valid() const { return motions_valid_; }
 
@@ -79,6 +85,7 @@ class VfRrt : public ompl::base::Planner {
   unsigned int max_iterations_ = 0, seed_ = 0;
   std::uint64_t iterations_ = 0, motions_checked_ = 0, motions_valid_ = 0;
   Motion* goal_motion_ = nullptr;
+  ompl::base::State* goal_state_ = nullptr;  // the goal, kept for the solves that resume
 };
 
 /// OMPL's VFRRT (Ko et al. 2014, the thesis's "original VF-RRT") with λ_init, the exploration

@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <ompl/base/PlannerData.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <thread>
@@ -340,6 +342,98 @@ TEST(Termination, CancelStopsEveryPlannerMidPlan) {
     EXPECT_NE(status, ob::PlannerStatus::EXACT_SOLUTION) << id;
     EXPECT_GE(took, 0.095) << id;
     EXPECT_LT(latency, 0.05) << id;
+  }
+}
+
+// ---- resuming solve() (the time-sliced race) -----------------------------------------------------------
+
+// A termination condition that lets `iterations` iterations run (one evaluation each, plus the last).
+ob::PlannerTerminationCondition Iterations(int iterations) {
+  auto left = std::make_shared<int>(iterations);
+  return ob::PlannerTerminationCondition([left] { return (*left)-- <= 0; });
+}
+
+// Vertex states of a planner's data, sorted (the order of a nearest-neighbour structure's listing
+// depends on its own pivots, not on the tree).
+std::vector<Eigen::VectorXd> Vertices(const ob::PlannerPtr& planner, const ob::SpaceInformationPtr& si) {
+  ob::PlannerData data(si);
+  planner->getPlannerData(data);
+  std::vector<Eigen::VectorXd> out;
+  for (unsigned int i = 0; i < data.numVertices(); ++i) {
+    const auto* s = data.getVertex(i).getState()->as<ob::RealVectorStateSpace::StateType>();
+    out.push_back(fx::Vec2(s->values[0], s->values[1]));
+  }
+  std::sort(out.begin(), out.end(), [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return std::lexicographical_compare(a.data(), a.data() + a.size(), b.data(), b.data() + b.size());
+  });
+  return out;
+}
+
+const char* const kResumingIds[] = {kVfRrt, kFosKpiece, kFosBkpiece};
+
+// Three solves of 300 iterations grow the trees one solve of 900 grows, bit for bit (the trees,
+// λ, the tree grown next and the generators are the planner's only state).
+TEST(Resume, SlicedSolvesGrowTheTreeOfOneSolve) {
+  const auto tree = fx::FourRegionTree();
+  for (const char* id : kResumingIds) {
+    const auto u1 = fx::MakeUnitSquare(fx::RegionStart(), fx::RegionGoal(), 21, /*wall=*/true);
+    auto once = MakeSquarePlanner(id, u1, tree);
+    once->setProblemDefinition(u1.pdef);
+    once->setup();
+    ASSERT_EQ(once->solve(Iterations(900)), ob::PlannerStatus::TIMEOUT) << id;
+    const auto* once_counters = dynamic_cast<const PlannerCounters*>(once.get());
+    ASSERT_NE(once_counters, nullptr) << id;
+    EXPECT_EQ(once_counters->iterations(), 900u) << id;
+
+    const auto u3 = fx::MakeUnitSquare(fx::RegionStart(), fx::RegionGoal(), 21, /*wall=*/true);
+    auto sliced = MakeSquarePlanner(id, u3, tree);
+    sliced->setProblemDefinition(u3.pdef);
+    sliced->setup();
+    const auto* counters = dynamic_cast<const PlannerCounters*>(sliced.get());
+    std::uint64_t iterations = 0;
+    std::vector<std::size_t> nodes;
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(sliced->solve(Iterations(300)), ob::PlannerStatus::TIMEOUT) << id << " slice " << k;
+      iterations += counters->iterations();
+      nodes.push_back(counters->tree_nodes());
+    }
+    std::printf("%s walled square: nodes after each 300-iteration solve %zu %zu %zu, one solve %zu\n", id,
+                nodes[0], nodes[1], nodes[2], once_counters->tree_nodes());
+    EXPECT_EQ(iterations, 900u) << id;
+    EXPECT_GT(nodes[1], nodes[0]) << id;
+    EXPECT_GT(nodes[2], nodes[1]) << id;
+    const auto a = Vertices(once, u1.si), b = Vertices(sliced, u3.si);
+    ASSERT_EQ(a.size(), b.size()) << id;
+    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ((a[i] - b[i]).norm(), 0.0) << id << " vertex " << i;
+  }
+}
+
+// Solves of 25 iterations until one solves find the path of one solve, bit for bit.
+TEST(Resume, SlicedSolvesFindThePathOfOneSolve) {
+  const auto tree = fx::FourRegionTree();
+  for (const char* id : kResumingIds) {
+    const auto u1 = fx::MakeUnitSquare(fx::RegionStart(), fx::RegionGoal(), 22);
+    auto once = MakeSquarePlanner(id, u1, tree);
+    const Solved s = SolveSquare(u1, once, 10.0);
+    ASSERT_TRUE(s.ok) << id;
+
+    const auto u2 = fx::MakeUnitSquare(fx::RegionStart(), fx::RegionGoal(), 22);
+    auto sliced = MakeSquarePlanner(id, u2, tree);
+    sliced->setProblemDefinition(u2.pdef);
+    sliced->setup();
+    int slices = 0;
+    ob::PlannerStatus status = ob::PlannerStatus::TIMEOUT;
+    while (status == ob::PlannerStatus::TIMEOUT && slices < 100000) {
+      status = sliced->solve(Iterations(25));
+      ++slices;
+    }
+    ASSERT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << id;
+    const auto path = fx::PathPoints(*u2.pdef);
+    std::printf("%s square: solved in %d solves of 25 iterations, %zu waypoints\n", id, slices, path.size());
+    EXPECT_GT(slices, 1) << id;
+    ASSERT_EQ(path.size(), s.path.size()) << id;
+    for (std::size_t i = 0; i < path.size(); ++i)
+      EXPECT_EQ((path[i] - s.path[i]).norm(), 0.0) << id << " " << i;
   }
 }
 
