@@ -503,10 +503,15 @@ PlanningResult MotionPlanner::Plan(const PlanningRequest& request, const Cancell
   // as the operating system would share the thesis's n_c threads between its cores. Every
   // instance runs a slice in turn, resuming its trees, the slices doubling from 5 ms to 80 ms, so
   // that instances whose queries are hard cannot hold the workers until the deadline while the
-  // others wait. Only for the planners that resume a solve() and when the budget is time alone.
+  // others wait. Only for the planners whose solve() resumes exactly where the previous one stopped
+  // (RRTConnect, ZOS-RRTConnect, the modified VF-RRT, FOS-KPIECE, FOS-BKPIECE; not OMPL's VFRRT,
+  // which re-estimates its field norm from the sampler in every solve()) and when the budget is
+  // time alone.
   const std::size_t concurrent = pool_.IsWorkerThread() ? 1 : pool_.size();
-  const bool sliced = !request.deterministic && !anytime && budget == 0 &&
-                      (request.planner == kRrtConnect || zos) && static_cast<std::size_t>(n) > concurrent;
+  const bool resumes = request.planner == kRrtConnect || zos || request.planner == kVfRrt ||
+                       request.planner == kFosKpiece || request.planner == kFosBkpiece;
+  const bool sliced = !request.deterministic && !anytime && budget == 0 && resumes &&
+                      static_cast<std::size_t>(n) > concurrent;
   if (!sliced) {
     run_job(static_cast<std::size_t>(n), [&](std::size_t index) { run_instance(index, 0.0); });
   } else {

@@ -18,11 +18,13 @@
 #include "core/collision/collision_world.h"
 #include "core/planning/cancel.h"
 #include "core/planning/first_order.h"
+#include "core/planning/group_checker.h"
 #include "core/planning/fos_kpiece.h"
 #include "core/planning/ompl_bridge.h"
 #include "core/planning/planner.h"
 #include "core/planning/thread_pool.h"
 #include "core/planning/vf_rrt.h"
+#include "core/robot/kinematics.h"
 #include "core/robot/robot_model.h"
 #include "core/scene/scene.h"
 #include "core/synergy/vector_field.h"
@@ -537,6 +539,69 @@ TEST_F(MadarFos, EveryFirstOrderPlannerSolvesHomeToReadyDeterministically) {
     ASSERT_EQ(a.path.size(), b.path.size()) << id;
     for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ((a.path[i] - b.path[i]).norm(), 0.0) << id << " " << i;
     ExpectValidPath(world, a.path);
+  }
+}
+
+// The time-sliced race (docs/planning.md, "Racing") for a first-order planner: on one worker, the
+// first query's goal (ready) has the right palm inside a closed cage that only the palm may not
+// cross, so its instances never solve; the second query's goal is a step from home. Unsliced, the
+// first instance would hold the worker until the deadline; sliced, the easy query wins at once.
+TEST_F(MadarFos, TimeSlicedRaceLetsAnEasyQueryWinOnOneWorker) {
+  Eigen::VectorXd ready_full = model_->HomeState();
+  model_->SetGroupValues(model_->FindGroup("arms"), ready_, ready_full);
+  robot::Kinematics kin(model_);
+  const int palm_link = model_->FindLink("right_palm_link");
+  const Eigen::Vector3d palm = kin.LinkPose(ready_full, palm_link).translation();
+  auto cage = std::make_shared<scene::Object>();
+  cage->name = "cage";
+  cage->pose = Eigen::Isometry3d::Identity();
+  cage->pose.translation() = palm;
+  const double inner = 0.2, wall = 0.05;  // half side inside, thickness (the palm cannot tunnel)
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double side : {-1.0, 1.0}) {
+      Eigen::Vector3d size = Eigen::Vector3d::Constant(2.0 * (inner + wall));
+      size[axis] = wall;
+      Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+      at.translation()[axis] = side * (inner + 0.5 * wall);
+      cage->shapes.push_back({scene::Geometry::Box(size), at});
+    }
+  }
+  const auto world =
+      collision::CollisionWorld::Build(model_, scene::Scene::Empty()->Apply({scene::SceneChange::Add(cage)}));
+  auto allowed = std::make_shared<collision::AllowedCollisions>(*world);
+  for (const auto& link : model_->links()) {
+    if (link.name != "right_palm_link" && !link.collision.empty()) allowed->Allow("cage", link.name);
+  }
+  const Eigen::VectorXd easy = home_ + 0.1 * (ready_ - home_).normalized();  // 0.1 rad along the line
+  GroupChecker checker(world, "arms", model_->HomeState(), 0.02, allowed.get());
+  ASSERT_TRUE(checker.IsValid(ready_));
+  ASSERT_TRUE(checker.IsValid(home_));
+  ASSERT_TRUE(checker.IsValid(easy));
+  PlanningRequest req = Request(kFosBkpiece);
+  req.allowed_collisions = allowed;
+  req.goal = ConfigurationSet::List({ready_, easy});
+  req.params.instances = 4;  // instances 0 and 2 get ready, 1 and 3 the easy goal
+  req.allowed_time = 3.0;
+  ThreadPool one(1);
+  MotionPlanner planner(world, one);
+  for (const char* id : kResumingIds) {
+    req.planner = id;
+    const PlanningResult r = planner.Plan(req);
+    std::printf(
+        "%-12s caged ready and an easy goal, one worker: %s in %.3f s, winner %d (query %d), "
+        "instance 0: %lld iterations, %lld nodes, %.3f s\n",
+        id, ToString(r.status), r.total_seconds, r.winning_instance, r.winning_query,
+        static_cast<long long>(r.instances.empty() ? 0 : r.instances[0].iterations),
+        static_cast<long long>(r.instances.empty() ? 0 : r.instances[0].tree_nodes),
+        r.instances.empty() ? 0.0 : r.instances[0].search_seconds);
+    ASSERT_EQ(r.status, PlanningStatus::kSolved) << id << ": " << r.message;
+    ASSERT_EQ(r.num_valid_queries, 2) << id;
+    EXPECT_EQ(r.winning_query, 1) << id;
+    EXPECT_EQ(r.winning_instance % 2, 1) << id;
+    EXPECT_LT((r.path.back() - easy).cwiseAbs().maxCoeff(), 1e-9) << id;
+    ASSERT_EQ(r.instances.size(), 4u) << id;
+    EXPECT_FALSE(r.instances[0].solved) << id;
+    EXPECT_TRUE(r.instances[0].stopped) << id;
   }
 }
 
