@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <ompl/base/PlannerData.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <thread>
@@ -16,11 +18,13 @@
 #include "core/collision/collision_world.h"
 #include "core/planning/cancel.h"
 #include "core/planning/first_order.h"
+#include "core/planning/group_checker.h"
 #include "core/planning/fos_kpiece.h"
 #include "core/planning/ompl_bridge.h"
 #include "core/planning/planner.h"
 #include "core/planning/thread_pool.h"
 #include "core/planning/vf_rrt.h"
+#include "core/robot/kinematics.h"
 #include "core/robot/robot_model.h"
 #include "core/scene/scene.h"
 #include "core/synergy/vector_field.h"
@@ -343,6 +347,98 @@ TEST(Termination, CancelStopsEveryPlannerMidPlan) {
   }
 }
 
+// ---- resuming solve() (the time-sliced race) -----------------------------------------------------------
+
+// A termination condition that lets `iterations` iterations run (one evaluation each, plus the last).
+ob::PlannerTerminationCondition Iterations(int iterations) {
+  auto left = std::make_shared<int>(iterations);
+  return ob::PlannerTerminationCondition([left] { return (*left)-- <= 0; });
+}
+
+// Vertex states of a planner's data, sorted (the order of a nearest-neighbour structure's listing
+// depends on its own pivots, not on the tree).
+std::vector<Eigen::VectorXd> Vertices(const ob::PlannerPtr& planner, const ob::SpaceInformationPtr& si) {
+  ob::PlannerData data(si);
+  planner->getPlannerData(data);
+  std::vector<Eigen::VectorXd> out;
+  for (unsigned int i = 0; i < data.numVertices(); ++i) {
+    const auto* s = data.getVertex(i).getState()->as<ob::RealVectorStateSpace::StateType>();
+    out.push_back(fx::Vec2(s->values[0], s->values[1]));
+  }
+  std::sort(out.begin(), out.end(), [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return std::lexicographical_compare(a.data(), a.data() + a.size(), b.data(), b.data() + b.size());
+  });
+  return out;
+}
+
+const char* const kResumingIds[] = {kVfRrt, kFosKpiece, kFosBkpiece};
+
+// Three solves of 300 iterations grow the trees one solve of 900 grows, bit for bit (the trees,
+// λ, the tree grown next and the generators are the planner's only state).
+TEST(Resume, SlicedSolvesGrowTheTreeOfOneSolve) {
+  const auto tree = fx::FourRegionTree();
+  for (const char* id : kResumingIds) {
+    const auto u1 = fx::MakeUnitSquare(fx::RegionStart(), fx::RegionGoal(), 21, /*wall=*/true);
+    auto once = MakeSquarePlanner(id, u1, tree);
+    once->setProblemDefinition(u1.pdef);
+    once->setup();
+    ASSERT_EQ(once->solve(Iterations(900)), ob::PlannerStatus::TIMEOUT) << id;
+    const auto* once_counters = dynamic_cast<const PlannerCounters*>(once.get());
+    ASSERT_NE(once_counters, nullptr) << id;
+    EXPECT_EQ(once_counters->iterations(), 900u) << id;
+
+    const auto u3 = fx::MakeUnitSquare(fx::RegionStart(), fx::RegionGoal(), 21, /*wall=*/true);
+    auto sliced = MakeSquarePlanner(id, u3, tree);
+    sliced->setProblemDefinition(u3.pdef);
+    sliced->setup();
+    const auto* counters = dynamic_cast<const PlannerCounters*>(sliced.get());
+    std::uint64_t iterations = 0;
+    std::vector<std::size_t> nodes;
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(sliced->solve(Iterations(300)), ob::PlannerStatus::TIMEOUT) << id << " slice " << k;
+      iterations += counters->iterations();
+      nodes.push_back(counters->tree_nodes());
+    }
+    std::printf("%s walled square: nodes after each 300-iteration solve %zu %zu %zu, one solve %zu\n", id,
+                nodes[0], nodes[1], nodes[2], once_counters->tree_nodes());
+    EXPECT_EQ(iterations, 900u) << id;
+    EXPECT_GT(nodes[1], nodes[0]) << id;
+    EXPECT_GT(nodes[2], nodes[1]) << id;
+    const auto a = Vertices(once, u1.si), b = Vertices(sliced, u3.si);
+    ASSERT_EQ(a.size(), b.size()) << id;
+    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ((a[i] - b[i]).norm(), 0.0) << id << " vertex " << i;
+  }
+}
+
+// Solves of 25 iterations until one solves find the path of one solve, bit for bit.
+TEST(Resume, SlicedSolvesFindThePathOfOneSolve) {
+  const auto tree = fx::FourRegionTree();
+  for (const char* id : kResumingIds) {
+    const auto u1 = fx::MakeUnitSquare(fx::RegionStart(), fx::RegionGoal(), 22);
+    auto once = MakeSquarePlanner(id, u1, tree);
+    const Solved s = SolveSquare(u1, once, 10.0);
+    ASSERT_TRUE(s.ok) << id;
+
+    const auto u2 = fx::MakeUnitSquare(fx::RegionStart(), fx::RegionGoal(), 22);
+    auto sliced = MakeSquarePlanner(id, u2, tree);
+    sliced->setProblemDefinition(u2.pdef);
+    sliced->setup();
+    int slices = 0;
+    ob::PlannerStatus status = ob::PlannerStatus::TIMEOUT;
+    while (status == ob::PlannerStatus::TIMEOUT && slices < 100000) {
+      status = sliced->solve(Iterations(25));
+      ++slices;
+    }
+    ASSERT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << id;
+    const auto path = fx::PathPoints(*u2.pdef);
+    std::printf("%s square: solved in %d solves of 25 iterations, %zu waypoints\n", id, slices, path.size());
+    EXPECT_GT(slices, 1) << id;
+    ASSERT_EQ(path.size(), s.path.size()) << id;
+    for (std::size_t i = 0; i < path.size(); ++i)
+      EXPECT_EQ((path[i] - s.path[i]).norm(), 0.0) << id << " " << i;
+  }
+}
+
 // ---- MADAR arms, home -> ready ------------------------------------------------------------------------
 
 class MadarFos : public ::testing::Test {
@@ -443,6 +539,69 @@ TEST_F(MadarFos, EveryFirstOrderPlannerSolvesHomeToReadyDeterministically) {
     ASSERT_EQ(a.path.size(), b.path.size()) << id;
     for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ((a.path[i] - b.path[i]).norm(), 0.0) << id << " " << i;
     ExpectValidPath(world, a.path);
+  }
+}
+
+// The time-sliced race (docs/planning.md, "Racing") for a first-order planner: on one worker, the
+// first query's goal (ready) has the right palm inside a closed cage that only the palm may not
+// cross, so its instances never solve; the second query's goal is a step from home. Unsliced, the
+// first instance would hold the worker until the deadline; sliced, the easy query wins at once.
+TEST_F(MadarFos, TimeSlicedRaceLetsAnEasyQueryWinOnOneWorker) {
+  Eigen::VectorXd ready_full = model_->HomeState();
+  model_->SetGroupValues(model_->FindGroup("arms"), ready_, ready_full);
+  robot::Kinematics kin(model_);
+  const int palm_link = model_->FindLink("right_palm_link");
+  const Eigen::Vector3d palm = kin.LinkPose(ready_full, palm_link).translation();
+  auto cage = std::make_shared<scene::Object>();
+  cage->name = "cage";
+  cage->pose = Eigen::Isometry3d::Identity();
+  cage->pose.translation() = palm;
+  const double inner = 0.2, wall = 0.05;  // half side inside, thickness (the palm cannot tunnel)
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double side : {-1.0, 1.0}) {
+      Eigen::Vector3d size = Eigen::Vector3d::Constant(2.0 * (inner + wall));
+      size[axis] = wall;
+      Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+      at.translation()[axis] = side * (inner + 0.5 * wall);
+      cage->shapes.push_back({scene::Geometry::Box(size), at});
+    }
+  }
+  const auto world =
+      collision::CollisionWorld::Build(model_, scene::Scene::Empty()->Apply({scene::SceneChange::Add(cage)}));
+  auto allowed = std::make_shared<collision::AllowedCollisions>(*world);
+  for (const auto& link : model_->links()) {
+    if (link.name != "right_palm_link" && !link.collision.empty()) allowed->Allow("cage", link.name);
+  }
+  const Eigen::VectorXd easy = home_ + 0.1 * (ready_ - home_).normalized();  // 0.1 rad along the line
+  GroupChecker checker(world, "arms", model_->HomeState(), 0.02, allowed.get());
+  ASSERT_TRUE(checker.IsValid(ready_));
+  ASSERT_TRUE(checker.IsValid(home_));
+  ASSERT_TRUE(checker.IsValid(easy));
+  PlanningRequest req = Request(kFosBkpiece);
+  req.allowed_collisions = allowed;
+  req.goal = ConfigurationSet::List({ready_, easy});
+  req.params.instances = 4;  // instances 0 and 2 get ready, 1 and 3 the easy goal
+  req.allowed_time = 3.0;
+  ThreadPool one(1);
+  MotionPlanner planner(world, one);
+  for (const char* id : kResumingIds) {
+    req.planner = id;
+    const PlanningResult r = planner.Plan(req);
+    std::printf(
+        "%-12s caged ready and an easy goal, one worker: %s in %.3f s, winner %d (query %d), "
+        "instance 0: %lld iterations, %lld nodes, %.3f s\n",
+        id, ToString(r.status), r.total_seconds, r.winning_instance, r.winning_query,
+        static_cast<long long>(r.instances.empty() ? 0 : r.instances[0].iterations),
+        static_cast<long long>(r.instances.empty() ? 0 : r.instances[0].tree_nodes),
+        r.instances.empty() ? 0.0 : r.instances[0].search_seconds);
+    ASSERT_EQ(r.status, PlanningStatus::kSolved) << id << ": " << r.message;
+    ASSERT_EQ(r.num_valid_queries, 2) << id;
+    EXPECT_EQ(r.winning_query, 1) << id;
+    EXPECT_EQ(r.winning_instance % 2, 1) << id;
+    EXPECT_LT((r.path.back() - easy).cwiseAbs().maxCoeff(), 1e-9) << id;
+    ASSERT_EQ(r.instances.size(), 4u) << id;
+    EXPECT_FALSE(r.instances[0].solved) << id;
+    EXPECT_TRUE(r.instances[0].stopped) << id;
   }
 }
 
