@@ -18,6 +18,7 @@
 #include "core/tasks/random.h"
 #include "core/tasks/sampling.h"
 #include "core/tasks/task_file.h"
+#include "plan_cases.h"
 #include "server_process.h"
 #include "synergos/v1/planning.grpc.pb.h"
 #include "synergos/v1/scene.grpc.pb.h"
@@ -44,9 +45,7 @@ std::unique_ptr<grpc::ClientContext> Ctx(double seconds = 30.0) {
 }
 
 void ExpectError(const grpc::Status& status, grpc::StatusCode code, const std::string& needle) {
-  EXPECT_EQ(status.error_code(), code) << status.error_message();
-  EXPECT_NE(status.error_message().find(needle), std::string::npos)
-      << "message '" << status.error_message() << "' should name '" << needle << "'";
+  test::ExpectStatus(status, code, needle);
 }
 
 void SetPose(const Eigen::Isometry3d& t, v1::Pose* out) {
@@ -232,12 +231,7 @@ TEST_F(Chapter5Api, HandArmGraspPlanNamesTheGraspReached) {
 TEST_F(Chapter5Api, HandArmBadInputNamesTheField) {
   const GraspProblem p = Bookshelf();
   auto planning = v1::Planning::NewStub(shelf_->channel());
-  struct Case {
-    const char* what;
-    std::function<void(v1::PlanRequest&)> edit;
-    grpc::StatusCode code;
-    std::string needle;
-  };
+  using Case = test::PlanCase;
   const std::vector<Case> cases = {
       {"unknown family model",
        [](v1::PlanRequest& r) {
@@ -326,12 +320,7 @@ TEST_F(Chapter5Api, ApproachPlanSolves) {
 
 TEST_F(Chapter5Api, ApproachBadInputNamesTheField) {
   auto planning = v1::Planning::NewStub(table_->channel());
-  struct Case {
-    const char* what;
-    std::function<void(v1::PlanRequest&)> edit;
-    grpc::StatusCode code;
-    std::string needle;
-  };
+  using Case = test::PlanCase;
   const std::vector<Case> cases = {
       {"model none", [](v1::PlanRequest& r) { r.set_model("none"); }, grpc::StatusCode::FAILED_PRECONDITION,
        "model"},

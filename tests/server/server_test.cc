@@ -18,6 +18,7 @@
 #include "core/common/hash.h"
 #include "core/robot/robot_model.h"
 #include "core/synergy/storage.h"
+#include "plan_cases.h"
 #include "server_process.h"
 #include "synergos/v1/evaluation.grpc.pb.h"
 #include "synergos/v1/mapping.grpc.pb.h"
@@ -105,9 +106,7 @@ class ServerTest : public ::testing::Test {
   }
   // Expects `status` to have `code` and a message containing `needle` (the field).
   static void ExpectError(const grpc::Status& status, grpc::StatusCode code, const std::string& needle) {
-    EXPECT_EQ(status.error_code(), code) << status.error_message();
-    EXPECT_NE(status.error_message().find(needle), std::string::npos)
-        << "message '" << status.error_message() << "' should name '" << needle << "'";
+    test::ExpectStatus(status, code, needle);
   }
   // The server answers a valid call.
   void ExpectAlive() {
@@ -1051,12 +1050,7 @@ TEST_F(ServerTest, PlanTaskGoalCarriesItsObjects) {
 }
 
 TEST_F(ServerTest, PlanBadInput) {
-  struct Case {
-    const char* what;
-    std::function<void(v1::PlanRequest&)> edit;
-    grpc::StatusCode code;
-    std::string needle;
-  };
+  using Case = test::PlanCase;
   const std::vector<Case> cases = {
       {"NaN start", [](v1::PlanRequest& r) { *r.mutable_start_state() = Named("left_elbow_joint", kNaN); },
        grpc::StatusCode::INVALID_ARGUMENT, "start_state.positions[0]"},
